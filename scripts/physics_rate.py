@@ -84,7 +84,7 @@ def main() -> None:
           "10 s programmes of driving and turning, 20 Hz commands;")
     print("largest deviation from the 240 Hz motion over the programmes")
     print(f"{'physics Hz':>10} {'max dev (cm)':>13} {'max dyaw (rad)':>15} {'physics RTF':>12}")
-    rows = {hz: [0.0, 0.0, []] for hz in (480, 120, 60, 40, 20)}
+    rows = {hz: [0.0, 0.0, []] for hz in (480, 120, 100, 80, 60, 40, 20)}
     for name in PROGRAMMES:
         commands = command_sequence(name)
         ref, _ = drive(plan, 240, commands, args.solver_iterations, args.solver_residual)
