@@ -53,6 +53,30 @@ def test_strong_rss_discards_only_a_small_disc():
     assert not decision.done and decision.step_length == ffs.params.step_length
 
 
+def decide_in_place(ffs, pose, times):
+    """The controller's decisions when the robot stays at one pose for ``times`` decisions."""
+    return [ffs.decide(Observation(time=float(k), step=k, pose=pose, scan=synthetic_scan(FACES, pose),
+                                   rss=np.full(10, -50.0))) for k in range(times)]
+
+
+def test_looping_ends_the_trial_unless_the_kick_is_on():
+    pose = (5.0, 1.0, 0.0)
+    ffs, _ = ffs_after_one_scan(pose, -50.0)
+    decisions = decide_in_place(ffs, pose, ffs.params.loop_visits - 1)
+    assert decisions[-1].done and decisions[-1].reason == "looping"
+    assert not any(d.done for d in decisions[:-1])
+
+    # with the kick: three random steps instead, the visits are forgotten, and the search goes on
+    kicker, _ = ffs_after_one_scan(pose, -50.0, random_kick=True, kick_steps=3)
+    decisions = decide_in_place(kicker, pose, kicker.params.loop_visits + 3)
+    modes = [d.mode for d in decisions]
+    first = kicker.params.loop_visits - 2
+    assert modes[first:first + 3] == ["kick"] * 3 and "kick" not in modes[:first] + modes[first + 3:]
+    assert kicker.kicks == 1 and not any(d.done for d in decisions)
+    kicked = decisions[first:first + 3]
+    assert len({d.heading for d in kicked}) == 3 and all(d.step_length == kicker.params.step_length for d in kicked)
+
+
 def test_in_sorted():
     assert in_sorted(np.array([0, 1, 5, 9, 10]), np.array([1, 4, 9])).tolist() == [False, True, False, True, False]
     assert not in_sorted(np.array([3]), np.empty(0, np.int64)).any()
