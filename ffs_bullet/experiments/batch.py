@@ -39,6 +39,7 @@ from pathlib import Path
 
 from ..controllers import controller_class
 from ..errors import InputError
+from .files import atomic_write
 from .metrics import throughput
 from .outputs import describe
 from .trial import TrialSettings, TrialSpec, run_trial
@@ -223,17 +224,6 @@ def finite(value):
     if isinstance(value, (list, tuple)):
         return [finite(v) for v in value]
     return value
-
-
-def atomic_write(path: Path, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder, then rename."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with open(tmp, "wb") as fh:
-        fh.write(data.encode() if isinstance(data, str) else data)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
 
 
 class TrialStore:

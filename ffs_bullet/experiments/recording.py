@@ -13,13 +13,14 @@ then rename), so a kill never leaves half a file.
 
 from __future__ import annotations
 
+import io
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from .files import atomic_write
 
 TICK_FIELDS = ("t", "x", "y", "yaw", "v", "omega", "wheel_left", "wheel_right")
 
@@ -72,19 +73,10 @@ class TrajectoryLog:
 
 
 def save_npz_atomic(path: str | Path, arrays: dict[str, np.ndarray]) -> Path:
-    """``np.savez_compressed`` through a temporary file in the same folder, then rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".npz", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    """``np.savez_compressed`` of ``arrays``, written to ``path`` atomically."""
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, **arrays)
+    return atomic_write(path, buffer.getvalue())
 
 
 def load_trajectory(path: str | Path) -> tuple[dict[str, np.ndarray], dict]:

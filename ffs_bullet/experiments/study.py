@@ -15,7 +15,8 @@ import json
 import math
 from pathlib import Path
 
-from .batch import Batch, BatchRun, atomic_write, finite
+from .batch import Batch, BatchRun, finite
+from .files import atomic_write
 from .metrics import BAND, SHOWN_MAX, cost, summarize
 
 #: Fig. 11 of the paper and its text (50 trials x 3 sources per controller).

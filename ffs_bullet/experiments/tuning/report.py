@@ -23,7 +23,8 @@ from pathlib import Path
 
 import yaml
 
-from ..batch import TrialStore, atomic_write, finite
+from ..batch import TrialStore, finite
+from ..files import atomic_write
 from ..metrics import figures
 from . import figures as fig
 from .runner import Evaluated, Tuning, require_optuna

@@ -35,7 +35,8 @@ import numpy as np
 from ...errors import InputError
 from ...controllers.params import spec
 from ...controllers import controller_class
-from ..batch import BACKENDS, TrialStore, atomic_write, run_one, schedule
+from ..batch import BACKENDS, TrialStore, run_one, schedule
+from ..files import atomic_write
 from ..outputs import describe
 from ..trial import TrialSettings
 from .scenarios import ScenarioSet
