@@ -1,5 +1,6 @@
 import json
 import os
+import random
 import signal
 import subprocess
 import sys
@@ -120,23 +121,32 @@ def test_a_dead_worker_is_that_trials_error_and_is_retried_once(tmp_path, monkey
     assert f["failures"]["error"] == 2 and f["trials"] == 6
 
 
-def test_sigkill_of_the_command_then_rerun_loses_and_duplicates_nothing(tmp_path):
+def test_sigkill_at_a_random_moment_then_rerun_ends_with_the_uninterrupted_figures(tmp_path):
+    def command(out):
+        return [sys.executable, "-c", "import sys; from ffs_bullet.cli import main; sys.exit(main())", "batch",
+                "--world", "corridor", "--controllers", "oracle", "--trials", "6", "--seed", "5", "--workers", "2",
+                "--out", str(out), "--json", "--no-progress"]
+
+    def figures_of(stdout):
+        return json.loads(stdout.strip().splitlines()[-1])["controllers"]
+
     out = tmp_path / "killed"
-    cmd = [sys.executable, "-c", "import sys; from ffs_bullet.cli import main; sys.exit(main())", "batch", "--world", "corridor", "--controllers", "oracle",
-           "--trials", "3", "--seed", "5", "--workers", "2", "--out", str(out), "--json", "--no-progress"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    proc = subprocess.Popen(command(out), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not ((out / "trials.jsonl").exists() and lines(out)):
-        time.sleep(0.1)
+        time.sleep(0.02)
+    delay = random.uniform(0.0, 1.0)
+    time.sleep(delay)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     before = len(lines(out))
-    assert 1 <= before < 6
-    done = subprocess.run(cmd, capture_output=True, text=True, check=True)
-    summary = json.loads(done.stdout.strip().splitlines()[-1])
-    assert summary["computed"] == 6 - before and summary["controllers"]["oracle"]["trials"] == 6
+    assert 1 <= before < 12, f"killed after {delay:.2f} s"
+    resumed = subprocess.run(command(out), capture_output=True, text=True, check=True)
+    assert json.loads(resumed.stdout.strip().splitlines()[-1])["computed"] == 12 - before
     keys = [json.loads(line)["key"] for line in lines(out)]
-    assert len(keys) == len(set(keys)) == 6
+    assert len(keys) == len(set(keys)) == 12
+    whole = subprocess.run(command(tmp_path / "whole"), capture_output=True, text=True, check=True)
+    assert figures_of(resumed.stdout) == figures_of(whole.stdout), f"killed after {delay:.2f} s"
 
 
 def test_ray_backend_gives_the_local_backends_trials(tmp_path):
