@@ -1,5 +1,7 @@
 """Hostile input: random and mutated survey CSVs either load or fail with the one-line InputError."""
 
+from datetime import timedelta
+
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -29,14 +31,14 @@ cell = st.one_of(st.text(max_size=6), st.floats(allow_nan=True, allow_infinity=T
                  st.integers(-10**9, 10**9).map(str), st.sampled_from(["A", "B", "Z", "", "nan", "-inf", "1e308"]))
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=150, deadline=timedelta(seconds=10), suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.lists(st.lists(cell, min_size=0, max_size=6), max_size=6))
 def test_random_tables(tmp_path, rows):
     text = "\n".join(",".join(r) for r in rows)
     loads_or_refuses(tmp_path, text)
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=200, deadline=timedelta(seconds=10), suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.integers(0, len(GOOD) - 1), st.integers(0, 8), st.text(max_size=4))
 def test_mutated_survey(tmp_path, at, cut, insert):
     text = GOOD[:at] + insert + GOOD[at + cut:]

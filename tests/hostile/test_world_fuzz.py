@@ -1,6 +1,7 @@
 """Hostile input: random and mutated world documents either load or fail with InputError."""
 
 import copy
+from datetime import timedelta
 
 import pytest
 import yaml
@@ -29,7 +30,7 @@ def loads_or_refuses(doc):
     return plan
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=150, deadline=timedelta(seconds=10), suppress_health_check=[HealthCheck.too_slow])
 @given(values)
 def test_random_documents(doc):
     loads_or_refuses(doc)
@@ -47,7 +48,7 @@ def paths_of(doc, prefix=()):
     return out
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=200, deadline=timedelta(seconds=10), suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(range(len(SHIPPED))), st.data(), values)
 def test_mutated_shipped_worlds(which, data, replacement):
     doc = copy.deepcopy(SHIPPED[which])
