@@ -2,7 +2,9 @@
 
 The loop runs at ``control_hz``. When the motion layer has finished a step the robot senses
 (laser scan, RSS readings at the antenna) and the controller decides the next step; between
-decisions the laser scans at ``laser_hz`` for obstacle avoidance. The trial ends with
+decisions the laser scans at ``laser_hz`` for obstacle avoidance. The motion layer steers by the
+believed pose but measures the length it has driven by wheel odometry (taken as the simulator's
+motion: pose faults corrupt the pose estimate, not the odometry). The trial ends with
 ``reason`` = ``success`` (robot-source distance < 0.6096 m), ``travel_budget``,
 ``time_budget``, ``decision_budget``, ``stuck`` (``stuck_time`` s within ``stuck_radius`` of one
 spot) or a reason the controller gives (e.g. FFS's ``looping``). A failed trial whose controller
@@ -282,14 +284,14 @@ class _Loop:
                 if decision.done:
                     self.info.update(decision.info)
                     return decision.reason or "controller_done"
-                self.driver.start(decision.heading, decision.step_length, believed)
+                self.driver.start(decision.heading, decision.step_length, believed, odometry=true[:2])
             else:
                 if tick % scan_every == 0:
                     self.scan(believed)
                 if rss_every and tick % rss_every == 0:
                     trail_xy.append(believed[:2])
                     trail_rss.append(self.read_rss())
-            v, w = self.driver.update(believed, self.points, dt)
+            v, w = self.driver.update(believed, self.points, dt, odometry=true[:2])
             v, w = limit_command(v, w, motion.max_speed, motion.max_turn_rate, wheel_max, r, b)
             left, right = wheel_speeds(v, w, r, b)
             self.scene.set_wheel_speeds(left, right)

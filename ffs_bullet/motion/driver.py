@@ -89,30 +89,37 @@ class StepDriver:
         self._points_from = None
         self._near = np.empty((0, 2))
 
-    def start(self, heading: float, length: float, pose: tuple[float, float, float]) -> None:
+    def start(self, heading: float, length: float, pose: tuple[float, float, float],
+              odometry: tuple[float, float] | None = None) -> None:
         """Begin a step of ``length`` (m) along world ``heading`` (rad) from ``pose``. A boundary
         being followed is kept while the new heading is within ``keep_following`` of the last
-        one, as a bug keeps to the wall while its goal direction holds."""
+        one, as a bug keeps to the wall while its goal direction holds. ``odometry`` is the
+        position (m) by which the step's driven length is measured (see :meth:`update`)."""
         if abs(wrap_angle(heading - self.heading)) > self.config.keep_following:
             self.following = 0
         self.heading = wrap_angle(heading)
         self.remaining = float(length)
         self.active = length > 0
         self.elapsed = 0.0
-        self._last = pose[:2]
+        self._last = tuple(odometry) if odometry is not None else pose[:2]
 
     def stop(self) -> None:
         self.active = False
         self.v = self.omega = 0.0
 
-    def update(self, pose: tuple[float, float, float], points: np.ndarray, dt: float) -> tuple[float, float]:
+    def update(self, pose: tuple[float, float, float], points: np.ndarray, dt: float,
+               odometry: tuple[float, float] | None = None) -> tuple[float, float]:
         """The command for the next ``dt`` seconds; marks the step done once its length is driven
-        (or it timed out). ``points`` are obstacle points in the world frame (m)."""
+        (or it timed out). ``points`` are obstacle points in the world frame (m). The driven
+        length is the path of ``odometry`` (m; the robot's wheel odometry) when given, else of
+        the pose's position: a pose estimate that jitters would otherwise add its noise to the
+        path and end steps the robot never drove."""
         cfg = self.config
         x, y, yaw = pose
+        ox, oy = odometry if odometry is not None else (x, y)
         if self._last is not None:
-            self.remaining -= math.hypot(x - self._last[0], y - self._last[1])
-        self._last = (x, y)
+            self.remaining -= math.hypot(ox - self._last[0], oy - self._last[1])
+        self._last = (ox, oy)
         self.elapsed += dt
         if self.active and (self.remaining <= 0 or self.elapsed > cfg.step_timeout):
             self.active = False

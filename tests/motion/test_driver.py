@@ -62,3 +62,25 @@ def test_only_points_near_the_robot_when_a_scan_arrives_count():
     d.start(0.0, 0.4, (0.0, 0.0, 0.0))
     d.update((0.0, 0.0, 0.0), far, 0.05)
     assert d._near.tolist() == [[0.6, 0.0]]
+
+
+def test_a_jittering_pose_estimate_does_not_end_a_step_that_odometry_says_was_not_driven():
+    rng = np.random.default_rng(0)
+    driver = StepDriver()
+    driver.start(0.0, 0.488, (0.0, 0.0, 0.0), odometry=(0.0, 0.0))
+    for _ in range(40):  # 2 s: the believed position jumps by ~5 cm a tick, the wheels have not moved
+        noisy = (*rng.normal(0.0, 0.05, 2), 0.0)
+        driver.update(noisy, np.empty((0, 2)), 0.05, odometry=(0.0, 0.0))
+    assert driver.active and driver.remaining == pytest.approx(0.488)
+    # measured by the jittering pose instead, the same 2 s would have "driven" the step
+    blind = StepDriver()
+    blind.start(0.0, 0.488, (0.0, 0.0, 0.0))
+    for _ in range(40):
+        blind.update((*rng.normal(0.0, 0.05, 2), 0.0), np.empty((0, 2)), 0.05)
+    assert not blind.active
+    # and the odometry's own path ends the step where it should
+    for k in range(1, 40):
+        driver.update((0.0, 0.0, 0.0), np.empty((0, 2)), 0.05, odometry=(0.02 * k, 0.0))
+        if not driver.active:
+            break
+    assert 0.488 <= 0.02 * k < 0.488 + 0.02
