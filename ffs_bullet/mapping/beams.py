@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -96,3 +96,41 @@ def clean_beams(scan: LaserScan) -> Beams | None:
     directions = np.column_stack([np.cos(world), np.sin(world)])
     return Beams(origin=origin, angles=world, ranges=ranges, hit=hit, max_range=max_range, full=full, step=step,
                  directions=directions, points=origin + ranges[:, None] * directions)
+
+
+#: Longest run of consecutive beams without a return that :func:`fill_dropouts` reads as lost returns.
+DROPOUT_RUN = 3
+
+
+def fill_dropouts(beams: Beams, gap: float) -> Beams:
+    """Beams whose returns were lost, read as hits on the surface around them.
+
+    A run of at most ``DROPOUT_RUN`` beams without a return between two hits whose end points
+    are less than ``gap`` (m) apart cannot be an opening the robot could use (it would span more
+    beams or leave a wider gap), so it is a lost return (a dropout): each beam of the run gets
+    the point where it meets the chord between the two hits, as a hit. Without this, a dropout
+    reads as free space to the laser's range through the wall it missed. Straight and convex
+    surfaces are continuous at one beam's spacing, so a scan without dropouts has no such runs
+    unless it looks through a slit narrower than ``gap``, which the robot cannot pass either.
+    """
+    hit = beams.hit
+    n = len(hit)
+    if hit.all() or not hit.any():
+        return beams
+    ranges, new_hit = beams.ranges.copy(), hit.copy()
+    hits = np.flatnonzero(hit)
+    # each hit with the next one (across the wrap only when the beams close the circle)
+    pairs = zip(hits, np.append(hits[1:], hits[0] + n)) if beams.full else zip(hits[:-1], hits[1:])
+    for a, b in pairs:
+        p, q = beams.points[a], beams.points[b % n]
+        if not 0 < b - a - 1 <= DROPOUT_RUN or math.dist(p, q) >= gap:
+            continue
+        lost = np.arange(a + 1, b) % n
+        chord = q - p
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = cross(p - beams.origin, chord) / cross(beams.directions[lost], chord)
+        ok = np.isfinite(t) & (t > 0) & (t <= beams.max_range)
+        ranges[lost[ok]], new_hit[lost[ok]] = t[ok], True
+    if (new_hit == hit).all():
+        return beams
+    return replace(beams, ranges=ranges, hit=new_hit, points=beams.origin + ranges[:, None] * beams.directions)

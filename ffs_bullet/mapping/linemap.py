@@ -19,7 +19,7 @@ import numpy as np
 from ..errors import InputError
 from ..observation import LaserScan
 from .area import DetectedArea
-from .beams import clean_beams, crossings
+from .beams import clean_beams, crossings, fill_dropouts
 from .cells import CellGrid, cut_segments
 from .clearing import seen_through
 from .compensation import compensation_lines
@@ -57,6 +57,7 @@ class LineMap:
         beams = clean_beams(scan)
         if beams is None:
             return
+        beams = fill_dropouts(beams, self.config.passable_gap)
         ex = extract_segments(beams.points, beams.ranges, beams.angles, beams.hit, beams.full, self.config)
         self._store.add(ex.moments, ex.ends)
         met = crossings(beams, self._store.ends)
