@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -10,6 +11,7 @@ import shapely
 
 from ffs_bullet.errors import InputError
 from ffs_bullet.mapping import LineMap, synthetic_scan
+from ffs_bullet.mapping.beams import clean_beams, fill_dropouts
 from ffs_bullet.observation import LaserScan
 
 ANGLES = -math.pi + 2 * math.pi / 360 * np.arange(360)
@@ -97,3 +99,28 @@ def test_faults_do_not_punch_through_walls(room):
     assert m.detected.difference(reference.detected.buffer(0.01)).area < 0.005  # slivers at corners
     assert m.detected.area > 0.9 * reference.detected.area
     assert len(m.lines) <= len(reference.lines)
+
+
+def test_lost_returns_are_read_on_the_surface_and_openings_stay_open():
+    # a 6 m x 4 m room with a 1 m doorway in its right wall (x = 6, y in [1.5, 2.5])
+    faces = np.array([[0, 0, 6, 0], [6, 0, 6, 1.5], [6, 2.5, 6, 4], [6, 4, 0, 4], [0, 4, 0, 0]], float)
+    whole = synthetic_scan(faces, (3.0, 2.0, 0.0))
+    door = ~whole.hit  # beams out through the doorway
+    assert 10 < door.sum() < 40
+    index = np.arange(360)
+    near_door = np.convolve(door, np.ones(9), "same") > 0  # a lost return beside the doorway merges with it
+    lost = whole.hit & ~near_door & ((index % 7 == 0) | (index % 7 == 1) | (index % 11 == 3))  # runs of 1-3
+    faulty = replace(whole, ranges=np.where(lost, 10.0, whole.ranges), hit=whole.hit & ~lost)
+    filled = fill_dropouts(clean_beams(faulty), gap=0.5)
+    reference = clean_beams(whole)
+    assert filled.hit.sum() == reference.hit.sum()  # every lost return is back, the doorway still open
+    error = np.abs(filled.ranges - reference.ranges)
+    assert error.max() < 0.1  # lost returns at a corner are read on the chord across it
+    assert (error < 1e-9).sum() >= len(error) - 4  # on a straight wall, exactly where the beam met it
+    m, ref = LineMap(), LineMap()
+    m.update(faulty)
+    ref.update(whole)
+    assert m.detected.bounds[2] > 7.0  # S_k still goes out through the doorway
+    # and it is the area the whole scan saw, not spikes through the walls where returns were lost
+    assert m.detected.symmetric_difference(ref.detected).area < 0.01 * ref.detected.area
+
