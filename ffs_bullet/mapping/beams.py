@@ -120,11 +120,12 @@ def fill_dropouts(beams: Beams, gap: float) -> Beams:
     ranges, new_hit = beams.ranges.copy(), hit.copy()
     hits = np.flatnonzero(hit)
     # each hit with the next one (across the wrap only when the beams close the circle)
-    pairs = zip(hits, np.append(hits[1:], hits[0] + n)) if beams.full else zip(hits[:-1], hits[1:])
-    for a, b in pairs:
+    after = np.append(hits[1:], hits[0] + n) if beams.full else hits[1:]
+    before = hits[:len(after)]
+    gaps = beams.points[after % n] - beams.points[before]
+    short = (after - before - 1 <= DROPOUT_RUN) & (after - before > 1) & (np.hypot(gaps[:, 0], gaps[:, 1]) < gap)
+    for a, b in zip(before[short], after[short]):
         p, q = beams.points[a], beams.points[b % n]
-        if not 0 < b - a - 1 <= DROPOUT_RUN or math.dist(p, q) >= gap:
-            continue
         lost = np.arange(a + 1, b) % n
         chord = q - p
         with np.errstate(divide="ignore", invalid="ignore"):
