@@ -46,10 +46,11 @@ def main() -> None:
     labels = ("physics steps and contact check", "laser scans (rayTestBatch)", "RSS readings (radio model)",
               "motion layer", "controller decisions", "scene and radio set-up", "rest")
     totals = dict.fromkeys(labels, 0.0)
-    for (owner, name), label in zip(((Scene, "step"), (Lidar, "scan"), (trial_module._Loop, "read_rss"),
+    for (owner, name), label in zip(((Scene, "step"), (Lidar, "scan"), (trial_module._Loop, "take_rss"),
                                      (StepDriver, "update"), (controller_class(args.controller), "decide"),
                                      (Scene, "__init__")), labels):
         timed(owner, name, label, totals)
+    timed(trial_module._Loop, "complete_rss", "RSS readings (radio model)", totals)
     timed(trial_module, "_make_radio", "scene and radio set-up", totals)
     wall = sim = 0.0
     for source in args.sources.split(","):

@@ -42,6 +42,8 @@ class Controller(ABC):
     privileged: ClassVar[bool] = False
     #: Controllers that need RSS readings (all searchers but the oracle).
     uses_radio: ClassVar[bool] = True
+    #: Controllers that look at the laser scans of their observations (FFS maps them).
+    reads_scan: ClassVar[bool] = True
 
     def __init__(self, params=None, **overrides):
         self.params = params if params is not None else build(self.Params, overrides)
@@ -56,6 +58,12 @@ class Controller(ABC):
     @abstractmethod
     def decide(self, obs: Observation) -> Decision:
         """The next step from the latest observation."""
+
+    def scan_reach(self) -> float:
+        """How far (m) this controller looks into each observation's scan; the loop casts the
+        decision scan's rays no farther than this and the motion layer look (a ray's cost grows
+        with its length). The whole laser range if it reads scans at all, unless it says less."""
+        return self.task.laser_range if self.reads_scan else 0.0
 
     def bind_world(self, plan, source) -> None:
         """Privileged controllers only: the floor plan and the true source."""

@@ -35,6 +35,7 @@ class ChemotaxisParams:
 
 class ChemotaxisController(Controller):
     name = "chemotaxis"
+    reads_scan = False
     Params = ChemotaxisParams
 
     def reset(self, task, rng) -> None:

@@ -38,6 +38,7 @@ class GAParams:
 
 class GradientAscentController(Controller):
     name = "ga"
+    reads_scan = False
     Params = GAParams
 
     def reset(self, task, rng) -> None:

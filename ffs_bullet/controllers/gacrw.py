@@ -57,6 +57,7 @@ class GACRWParams:
 
 class GACRWController(Controller):
     name = "gacrw"
+    reads_scan = False
     Params = GACRWParams
 
     def reset(self, task, rng) -> None:

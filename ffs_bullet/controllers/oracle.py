@@ -25,6 +25,7 @@ class OracleParams:
 
 class OracleController(Controller):
     name = "oracle"
+    reads_scan = False
     Params = OracleParams
     privileged = True
     uses_radio = False

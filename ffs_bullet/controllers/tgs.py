@@ -110,6 +110,10 @@ class TGSController(Controller):
             offsets += [sign * k, -sign * k] if 2 * k < n else [k]
         return [wrap_angle(base + k * 2 * math.pi / n) for k in offsets]
 
+    def scan_reach(self) -> float:
+        """TGS looks one step plus the margin beyond the robot's front (:meth:`ways_out`)."""
+        return self.task.step_length + self.task.robot_radius + self.params.margin
+
     def ways_out(self, here: np.ndarray, g: np.ndarray, points: np.ndarray, fallback: float) -> list:
         """(heading, place) of every way out of ``here``, in the order of :meth:`headings`."""
         step = self.task.step_length

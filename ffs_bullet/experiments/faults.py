@@ -160,18 +160,27 @@ class ActiveFaults:
         self.counts["beams_spurious"] += int(spurious.sum())
         return replace(scan, ranges=ranges, hit=hit)
 
-    def rss(self, readings: np.ndarray) -> np.ndarray:
+    def rss_draw(self, n: int):
+        """The RSS faults of ``n`` readings taken now, for :meth:`rss_apply` once the readings are
+        complete: the spike added to each (dB) and which drop out; None without RSS faults."""
         s = self.spec
-        if not (s.rss_dropout or s.rss_spike) or len(readings) == 0:
-            return readings
-        out = np.asarray(readings, dtype=float).copy()
-        n = len(out)
+        if not (s.rss_dropout or s.rss_spike) or n == 0:
+            return None
         spike = self.rng.random(n) < s.rss_spike
-        out[spike] += s.rss_spike_db * self.rng.choice([-1.0, 1.0], n)[spike]
+        add = np.where(spike, s.rss_spike_db * self.rng.choice([-1.0, 1.0], n), 0.0)
         drop = self.rng.random(n) < s.rss_dropout
-        out[drop] = np.nan
         self.counts["rss_spiked"] += int(spike.sum())
         self.counts["rss_dropped"] += int(drop.sum())
+        return add, drop
+
+    @staticmethod
+    def rss_apply(readings: np.ndarray, draw) -> np.ndarray:
+        """``readings`` (dBm) with the faults of :meth:`rss_draw` (a dropped reading is NaN)."""
+        if draw is None:
+            return readings
+        add, drop = draw
+        out = np.asarray(readings, dtype=float) + add
+        out[drop] = np.nan
         return out
 
     def tick(self, t: float) -> None:

@@ -2,9 +2,12 @@
 
 The loop runs at ``control_hz``. When the motion layer has finished a step the robot senses
 (laser scan, RSS readings at the antenna) and the controller decides the next step; between
-decisions the laser scans at ``laser_hz`` for obstacle avoidance. The motion layer steers by the
-believed pose but measures the length it has driven by wheel odometry (taken as the simulator's
-motion: pose faults corrupt the pose estimate, not the odometry). The trial ends with
+decisions the laser scans at ``laser_hz`` for obstacle avoidance. Rays are cast only as far as
+their readers look: the motion layer (``OBSTACLE_SCAN_RANGE_M``) and, at decisions, the
+controller (``Controller.scan_reach``: the full laser range for FFS, none for the RSS-only
+searchers and the oracle); the returns within that distance are those of a full-range scan. The motion layer steers by the believed pose but measures the length it
+has driven by wheel odometry (taken as the simulator's motion: pose faults corrupt the pose
+estimate, not the odometry). The trial ends with
 ``reason`` = ``success`` (robot-source distance < 0.6096 m), ``travel_budget``,
 ``time_budget``, ``decision_budget``, ``stuck`` (``stuck_time`` s within ``stuck_radius`` of one
 spot) or a reason the controller gives (e.g. FFS's ``looping``). A failed trial whose controller
@@ -32,7 +35,7 @@ from shapely.geometry import Point
 
 from ..controllers import TaskInfo, make_controller
 from ..errors import InputError
-from ..motion.driver import MotionConfig, StepDriver
+from ..motion.driver import OBSTACLE_SCAN_RANGE_M, MotionConfig, StepDriver
 from ..motion.kinematics import limit_command, wheel_speeds
 from ..sim.lidar import Lidar, LidarConfig
 from ..sim.scene import Scene, SimConfig
@@ -226,13 +229,21 @@ class _Loop:
         """The pose the robot believes: the simulator's, unless pose faults corrupt it."""
         return self.faults.pose(true_pose, self.scene.time) if self.faults else true_pose
 
-    def read_rss(self) -> np.ndarray:
-        """The antenna's readings here (dBm), through the RSS faults."""
-        rss = self.radio.read(self.scene.antenna_position(), self.sensor_rng)
-        return self.faults.rss(rss) if self.faults else rss
+    def take_rss(self):
+        """Take the antenna's readings here (completed by :meth:`complete_rss`; the model's power
+        is evaluated for all the readings of a decision at once)."""
+        taken = self.radio.take(self.scene.antenna_position(), self.sensor_rng)
+        return taken, self.faults.rss_draw(self.radio.cfg.readings_per_position) if self.faults else None
 
-    def scan(self, believed):
-        scan = self.lidar.scan(self.sensor_rng, believed)
+    def complete_rss(self, taken: list) -> np.ndarray:
+        """The readings (dBm, (n, readings_per_position)) of :meth:`take_rss`, through the RSS faults."""
+        readings = self.radio.complete([reading for reading, _ in taken])
+        if self.faults:
+            readings = np.array([self.faults.rss_apply(r, draw) for r, (_, draw) in zip(readings, taken)])
+        return readings
+
+    def scan(self, believed, max_range: float | None = None):
+        scan = self.lidar.scan(self.sensor_rng, believed, max_range)
         if self.faults:
             scan = self.faults.scan(scan)
         self.points = scan.hit_points()
@@ -245,7 +256,7 @@ class _Loop:
         dt = 1.0 / cfg.control_hz
         scan_every = max(1, round(cfg.control_hz / self.settings.laser_hz))
         rss_every = round(cfg.control_hz / self.settings.rss_hz) if self.settings.rss_hz and self.radio else 0
-        trail_xy, trail_rss = [], []
+        trail_xy, trail_taken = [], []
         r, b = self.robot.wheel_radius, self.robot.wheel_separation
         wheel_max = cfg.wheel_max_speed
         motion = self.settings.motion
@@ -269,12 +280,15 @@ class _Loop:
             if not self.driver.active:
                 if self.decisions >= self.max_decisions:
                     return "decision_budget"
-                scan = self.scan(believed)
-                rss = self.read_rss() if self.radio is not None else np.empty(0)
+                scan = self.scan(believed, max(self.controller.scan_reach(), OBSTACLE_SCAN_RANGE_M))
+                if self.radio is not None:
+                    readings = self.complete_rss(trail_taken + [self.take_rss()])
+                    rss, trail = readings[-1], readings[:-1]
+                else:
+                    rss, trail = np.empty(0), np.empty((0, 0))
                 obs = Observation(time=self.scene.time, step=self.decisions, pose=believed, scan=scan, rss=rss,
-                                  trail_positions=np.array(trail_xy).reshape(-1, 2),
-                                  trail_rss=np.array(trail_rss).reshape(len(trail_rss), len(rss)))
-                trail_xy, trail_rss = [], []
+                                  trail_positions=np.array(trail_xy).reshape(-1, 2), trail_rss=trail)
+                trail_xy, trail_taken = [], []
                 t0 = time.perf_counter()
                 decision = self.controller.decide(obs)
                 self.decide_seconds.append(time.perf_counter() - t0)
@@ -287,10 +301,10 @@ class _Loop:
                 self.driver.start(decision.heading, decision.step_length, believed, odometry=true[:2])
             else:
                 if tick % scan_every == 0:
-                    self.scan(believed)
+                    self.scan(believed, OBSTACLE_SCAN_RANGE_M)
                 if rss_every and tick % rss_every == 0:
                     trail_xy.append(believed[:2])
-                    trail_rss.append(self.read_rss())
+                    trail_taken.append(self.take_rss())
             v, w = self.driver.update(believed, self.points, dt, odometry=true[:2])
             v, w = limit_command(v, w, motion.max_speed, motion.max_turn_rate, wheel_max, r, b)
             left, right = wheel_speeds(v, w, r, b)

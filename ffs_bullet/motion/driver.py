@@ -24,6 +24,9 @@ from .kinematics import wrap_angle
 
 #: Obstacle points farther than this (m) from the robot when a scan arrives are ignored.
 NEARBY_M = 2.0
+#: How far (m) scans taken only for this layer need to reach: ``NEARBY_M`` plus a margin for the
+#: laser's offset from the axle, its range noise and a pose estimate that moved between scan and use.
+OBSTACLE_SCAN_RANGE_M = NEARBY_M + 0.5
 
 
 @dataclass(frozen=True)

@@ -138,7 +138,12 @@ def measure(power_dbm, rng: np.random.Generator, cfg: RadioConfig, count: int) -
     measurement noise ``noise_sigma_db`` from ``rng``, rounded to ``quantum_db``, clipped at
     ``floor_dbm``; shape (count,) or (n, count)."""
     p = np.asarray(power_dbm, dtype=float)
-    readings = p[..., None] + rng.normal(0.0, cfg.noise_sigma_db, p.shape + (count,))
+    return quantised(p[..., None] + rng.normal(0.0, cfg.noise_sigma_db, p.shape + (count,)), cfg)
+
+
+def quantised(noisy_dbm: np.ndarray, cfg: RadioConfig) -> np.ndarray:
+    """Noisy powers (dBm) as the receiver reports them: rounded to ``quantum_db``, clipped at
+    ``floor_dbm``."""
     if cfg.quantum_db > 0:
-        readings = np.round(readings / cfg.quantum_db) * cfg.quantum_db
-    return np.maximum(readings, cfg.floor_dbm)
+        noisy_dbm = np.round(noisy_dbm / cfg.quantum_db) * cfg.quantum_db
+    return np.maximum(noisy_dbm, cfg.floor_dbm)

@@ -4,6 +4,11 @@ Both sensors take the antenna position (m, 3D) and the trial's generator, and re
 ``readings_per_position`` readings. Only per-reading randomness comes from that generator; the
 field itself is the building's (fixed by ``RadioConfig.field_seed``, or by the survey).
 
+A reading can be taken now and completed later (:meth:`take`, then :meth:`complete` for many at
+once): the random draws happen when it is taken, in the generator's order, and the model's
+power at the positions is evaluated in one vectorised call, so readings taken while driving cost
+one model call per decision and equal what :meth:`read` would have returned at each position.
+
 Survey mode reads the *nearest surveyed cell* (preferring, among the four nearest, the closest
 one that no wall separates from the antenna) and draws the readings at random, with
 replacement, from that cell's recorded readings. Nearest-cell, not interpolation: a cell's
@@ -19,7 +24,7 @@ import numpy as np
 from ..controllers.base import Calibration
 from ..errors import InputError
 from .config import RadioConfig
-from .model import RadioModel, measure, model_for
+from .model import RadioModel, measure, model_for, quantised
 from .survey import SurveyCells, fit_calibration, load_survey, wall_counter
 
 NEAREST_CANDIDATES = 4
@@ -37,6 +42,18 @@ class ModelSensor:
         xyz = np.asarray(xyz, dtype=float)
         power = self.model.power_dbm(xyz[None, :2], xyz[2])[0]
         return measure(power, rng, self.cfg, self.cfg.readings_per_position)
+
+    def take(self, xyz, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """A reading at ``xyz`` (m) to :meth:`complete` later: the position and its noise (dB)."""
+        return np.asarray(xyz, dtype=float), rng.normal(0.0, self.cfg.noise_sigma_db, self.cfg.readings_per_position)
+
+    def complete(self, taken: list) -> np.ndarray:
+        """The readings (dBm, (n, readings_per_position)) of readings returned by :meth:`take`."""
+        if not taken:
+            return np.empty((0, self.cfg.readings_per_position))
+        xyz = np.array([position for position, _ in taken])
+        power = self.model.power_dbm(xyz[:, :2], xyz[:, 2])
+        return quantised(power[:, None] + np.array([noise for _, noise in taken]), self.cfg)
 
 
 class SurveySensor:
@@ -59,6 +76,12 @@ class SurveySensor:
         """``readings_per_position`` readings (dBm) drawn from the nearest cell's readings."""
         readings = self.cells.cell_readings(self.nearest(xyz))
         return rng.choice(readings, size=self.cfg.readings_per_position, replace=True)
+
+    take = read  # a survey reading is drawn from recorded values at once; complete() only stacks
+
+    def complete(self, taken: list) -> np.ndarray:
+        """The readings (dBm, (n, readings_per_position)) returned by :meth:`take`."""
+        return np.array(taken, dtype=float).reshape(len(taken), self.cfg.readings_per_position)
 
 
 def make_radio_sensor(plan, source, cfg: RadioConfig | None = None, survey=None):

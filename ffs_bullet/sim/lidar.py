@@ -50,25 +50,32 @@ class Lidar:
         self._ray_to = np.zeros((config.beams, 3))
         self._ray_test = scene.client.rayTestBatch
 
-    def scan(self, rng: np.random.Generator, believed_pose: tuple[float, float, float] | None = None) -> LaserScan:
-        """Cast all beams from the laser link; ranges get N(0, sigma^2) noise from ``rng``."""
+    def scan(self, rng: np.random.Generator, believed_pose: tuple[float, float, float] | None = None,
+             max_range: float | None = None) -> LaserScan:
+        """Cast all beams from the laser link; ranges get N(0, sigma^2) noise from ``rng``.
+
+        ``max_range`` (m, at most the configured range) shortens the rays for a caller that
+        looks no farther (the motion layer between decisions): a ray's cost grows with its
+        length, and the noise draws are the same, so the returns within that range are those
+        of a full scan."""
         cfg = self.config
+        reach = cfg.max_range if max_range is None else min(max_range, cfg.max_range)
         x, y, z = self.scene.link_position(self.scene.laser_link)
         _, _, yaw = self.scene.pose()
         c, s = math.cos(yaw), math.sin(yaw)
         dx = c * self._cos - s * self._sin
         dy = s * self._cos + c * self._sin
         self._ray_from[:] = (x, y, z)
-        self._ray_to[:, 0] = x + cfg.max_range * dx
-        self._ray_to[:, 1] = y + cfg.max_range * dy
+        self._ray_to[:, 0] = x + reach * dx
+        self._ray_to[:, 1] = y + reach * dy
         self._ray_to[:, 2] = z
         results = self._ray_test(self._ray_from, self._ray_to, numThreads=1)
         hit = np.fromiter((r[0] >= 0 for r in results), dtype=bool, count=cfg.beams)
         fraction = np.fromiter((r[2] for r in results), dtype=float, count=cfg.beams)
-        ranges = np.where(hit, fraction * cfg.max_range, cfg.max_range)
+        ranges = np.where(hit, fraction * reach, reach)
         if cfg.noise_sigma > 0:
             noisy = ranges + rng.normal(0.0, cfg.noise_sigma, cfg.beams)
-            ranges = np.where(hit, np.clip(noisy, 0.0, cfg.max_range), ranges)
+            ranges = np.where(hit, np.clip(noisy, 0.0, reach), ranges)
         bx, by, byaw = believed_pose if believed_pose is not None else (x, y, yaw)
         return LaserScan(origin=(bx, by, byaw), angles=self._angles, ranges=ranges, hit=hit,
-                         max_range=cfg.max_range, time=self.scene.time)
+                         max_range=reach, time=self.scene.time)

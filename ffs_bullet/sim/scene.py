@@ -15,10 +15,9 @@ from pybullet_utils.bullet_client import BulletClient
 from ..errors import InputError
 from ..world import FloorPlan
 from .robot import RobotSpec
+from .walls import wall_mesh
 
 WALL_BODY_HEIGHT_M = 2.5
-#: createCollisionShapeArray keeps at most 16 children; more are silently dropped.
-WALLS_PER_BODY = 16
 
 
 @dataclass(frozen=True)
@@ -103,28 +102,13 @@ class Scene:
             c.stepSimulation()
 
     def _build_walls(self) -> list[int]:
-        """The walls as static bodies of up to 16 box children each (PyBullet's limit for one
-        compound shape; few bodies keep contact queries cheap)."""
+        """The walls as one static body of one triangle mesh (:mod:`.walls`)."""
         c = self.client
-        shapes, positions, orientations = [], [], []
-        for w in self.plan.walls:
-            (mx, my), length = w.midpoint, w.length + w.thickness  # square caps close corners
-            shapes.append([length / 2, w.thickness / 2, WALL_BODY_HEIGHT_M / 2])
-            positions.append([mx, my, WALL_BODY_HEIGHT_M / 2])
-            orientations.append(c.getQuaternionFromEuler([0, 0, w.angle]))
-        bodies = []
-        for lo in range(0, len(shapes), WALLS_PER_BODY):
-            hi = lo + WALLS_PER_BODY
-            shape = c.createCollisionShapeArray([pybullet.GEOM_BOX] * len(shapes[lo:hi]),
-                                                halfExtents=shapes[lo:hi], collisionFramePositions=positions[lo:hi],
-                                                collisionFrameOrientations=orientations[lo:hi])
-            visual = -1
-            if self.config.gui:
-                visual = c.createVisualShapeArray([pybullet.GEOM_BOX] * len(shapes[lo:hi]),
-                                                  halfExtents=shapes[lo:hi], visualFramePositions=positions[lo:hi],
-                                                  visualFrameOrientations=orientations[lo:hi])
-            bodies.append(c.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, baseVisualShapeIndex=visual))
-        return bodies
+        vertices, triangles = wall_mesh(self.plan.walls, WALL_BODY_HEIGHT_M)
+        mesh = dict(vertices=vertices.tolist(), indices=triangles.ravel().tolist())
+        shape = c.createCollisionShape(pybullet.GEOM_MESH, flags=pybullet.GEOM_FORCE_CONCAVE_TRIMESH, **mesh)
+        visual = c.createVisualShape(pybullet.GEOM_MESH, **mesh) if self.config.gui else -1
+        return [c.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, baseVisualShapeIndex=visual)]
 
     # -- commands and stepping -------------------------------------------------------------
     def set_wheel_speeds(self, left: float, right: float) -> None:

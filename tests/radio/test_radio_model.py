@@ -44,6 +44,24 @@ def test_same_generator_same_readings(steinman6):
     assert not np.array_equal(one, sensor.read(xyz, np.random.default_rng(12)))
 
 
+@pytest.mark.parametrize("survey_mode", [False, True])
+def test_readings_taken_now_and_completed_together_equal_readings_read_one_by_one(steinman6, tmp_path, survey_mode):
+    survey = None
+    if survey_mode:
+        from ffs_bullet.radio.survey import model_survey, write_survey
+
+        survey = write_survey(tmp_path / "s.csv", model_survey(steinman6, [steinman6.source("A")], RadioConfig()))
+    sensor = make_radio_sensor(steinman6, steinman6.source("A"), RadioConfig(), survey=survey)
+    positions = [np.array([9.0 + 0.37 * i, 1.2 - 0.05 * i, 0.45 + 1e-4 * i]) for i in range(5)]
+    rng = np.random.default_rng(3)
+    one_by_one = np.array([sensor.read(xyz, rng) for xyz in positions])
+    rng = np.random.default_rng(3)
+    together = sensor.complete([sensor.take(xyz, rng) for xyz in positions])
+    assert np.array_equal(one_by_one, together)
+    assert len(set(map(tuple, together))) > 1  # the positions read different values
+    assert sensor.complete([]).shape == (0, RadioConfig().readings_per_position)
+
+
 def test_readings_are_noisy_quantised_samples_of_the_field(steinman6):
     cfg = RadioConfig()
     sensor = make_radio_sensor(steinman6, steinman6.source("A"), cfg)

@@ -48,3 +48,25 @@ def test_noise_comes_from_the_generator(corridor):
         c = lidar.scan(np.random.default_rng(8)).ranges
     assert np.array_equal(a, b)
     assert not np.array_equal(a, c)
+
+
+def test_noiseless_ranges_are_exact_against_the_wall_mesh(corridor):
+    with Scene(corridor, (12.3, 0.6, 0.7)) as scene:
+        scan = Lidar(scene, LidarConfig(noise_sigma=0.0)).scan(np.random.default_rng(0))
+        lx, ly, _ = scene.link_position(scene.laser_link)
+        yaw = scene.pose()[2]
+    expected = analytic_corridor_ranges(lx, ly, yaw, scan.angles, 10.0)
+    assert np.abs(scan.ranges[scan.hit] - expected[scan.hit]).max() < 1e-9  # box shapes were off by ~1 mm
+
+
+def test_a_shorter_scan_returns_what_a_full_scan_returns_within_its_reach(steinman6):
+    start = steinman6.reachable().representative_point()
+    with Scene(steinman6, (start.x, start.y, 0.4)) as scene:
+        lidar = Lidar(scene)
+        full = lidar.scan(np.random.default_rng(5))
+        short = lidar.scan(np.random.default_rng(5), max_range=2.5)
+    assert short.max_range == 2.5 and full.hit.sum() > short.hit.sum() > 0
+    near = full.hit & (full.ranges < 2.45)
+    assert np.array_equal(short.hit & (short.ranges < 2.45), near)
+    assert np.allclose(short.ranges[near], full.ranges[near], atol=1e-9)
+    assert (short.ranges[~short.hit] == 2.5).all()
