@@ -64,16 +64,16 @@ class MotionConfig:
 def lane_clearance(position: np.ndarray, heading: float, points: np.ndarray, half_width: float) -> float:
     """Distance (m) ahead of ``position`` along ``heading`` to the first point inside the lane of
     ``half_width`` (m); ``inf`` if the lane is free."""
-    if len(points) == 0:
-        return math.inf
-    d = points - position
+    return _clearance(points - position, heading, half_width) if len(points) else math.inf
+
+
+def _clearance(offsets: np.ndarray, heading: float, half_width: float) -> float:
+    """:func:`lane_clearance` of obstacle points given as offsets (m) from the robot."""
     c, s = math.cos(heading), math.sin(heading)
-    ahead = d[:, 0] * c + d[:, 1] * s
-    side = -d[:, 0] * s + d[:, 1] * c
-    inside = (ahead > 0) & (np.abs(side) < half_width)
-    if not inside.any():
-        return math.inf
-    return float(ahead[inside].min())
+    dx, dy = offsets[:, 0], offsets[:, 1]
+    ahead = dx * c + dy * s
+    inside = (ahead > 0) & (np.abs(dy * c - dx * s) < half_width)
+    return float(np.where(inside, ahead, math.inf).min())
 
 
 class StepDriver:
@@ -129,14 +129,14 @@ class StepDriver:
         if not self.active:
             return self._ramp(0.0, 0.0, dt)
         position = np.array([x, y])
-        points = self._nearby(position, points)
-        desired = self._desired_heading(position, points)
+        offsets = self._nearby(position, points) - position
+        desired = self._desired_heading(offsets)
         err = wrap_angle(desired - yaw)
         omega = max(-cfg.max_turn_rate, min(cfg.max_turn_rate, cfg.heading_gain * err))
         if abs(err) > cfg.turn_in_place:
             v = 0.0
         else:
-            ahead = lane_clearance(position, yaw, points, cfg.half_width)
+            ahead = _clearance(offsets, yaw, cfg.half_width) if len(offsets) else math.inf
             room = max(0.0, min(ahead - cfg.robot_radius - 0.03, self.remaining))
             v = min(cfg.max_speed * math.cos(err), math.sqrt(2 * cfg.max_accel * room) + 0.02)
         return self._ramp(max(v, 0.0), omega, dt)
@@ -151,16 +151,17 @@ class StepDriver:
             self._near = points[np.einsum("ij,ij->i", d, d) < NEARBY_M ** 2]
         return self._near
 
-    def _desired_heading(self, position: np.ndarray, points: np.ndarray) -> float:
+    def _desired_heading(self, offsets: np.ndarray) -> float:
+        """The heading (rad) to drive now, given the nearby obstacle points as offsets (m) from
+        the robot: the commanded one, or along the boundary being followed."""
         cfg = self.config
-        blocked = lane_clearance(position, self.heading, points, cfg.half_width) < cfg.stop_distance
-        if len(points) == 0:
+        if len(offsets) == 0:
             self.following = 0
             return self.heading
-        d = position - points
-        dist = np.hypot(d[:, 0], d[:, 1])
+        blocked = _clearance(offsets, self.heading, cfg.half_width) < cfg.stop_distance
+        dist = np.hypot(offsets[:, 0], offsets[:, 1])
         i = int(np.argmin(dist))
-        normal = math.atan2(d[i, 1], d[i, 0])  # from the nearest obstacle point to the robot
+        normal = math.atan2(-offsets[i, 1], -offsets[i, 0])  # from the nearest obstacle point to the robot
         into_obstacle = math.cos(self.heading - normal) < -0.05
         if self.following and not blocked and not into_obstacle:
             self.following = 0

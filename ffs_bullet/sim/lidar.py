@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..observation import LaserScan
+from .scene import LASER_GROUP
 
 
 @dataclass(frozen=True)
@@ -69,9 +70,10 @@ class Lidar:
         self._ray_to[:, 0] = x + reach * dx
         self._ray_to[:, 1] = y + reach * dy
         self._ray_to[:, 2] = z
-        results = self._ray_test(self._ray_from, self._ray_to, numThreads=1)
-        hit = np.fromiter((r[0] >= 0 for r in results), dtype=bool, count=cfg.beams)
-        fraction = np.fromiter((r[2] for r in results), dtype=float, count=cfg.beams)
+        results = self._ray_test(self._ray_from, self._ray_to, numThreads=1, collisionFilterMask=LASER_GROUP)
+        body, _, fraction, _, _ = zip(*results)
+        hit = np.array(body) >= 0
+        fraction = np.array(fraction)
         ranges = np.where(hit, fraction * reach, reach)
         if cfg.noise_sigma > 0:
             noisy = ranges + rng.normal(0.0, cfg.noise_sigma, cfg.beams)

@@ -18,6 +18,11 @@ from .robot import RobotSpec
 from .walls import wall_mesh
 
 WALL_BODY_HEIGHT_M = 2.5
+#: Bullet's collision filter group of static bodies, which do not collide with each other.
+_STATIC_GROUP = 2
+#: The group bit the laser sees (walls and obstacles, not the floor or the robot itself); the
+#: laser's rays test only bodies in it, so they skip the robot's own links they start inside.
+LASER_GROUP = 4
 
 
 @dataclass(frozen=True)
@@ -108,7 +113,13 @@ class Scene:
         mesh = dict(vertices=vertices.tolist(), indices=triangles.ravel().tolist())
         shape = c.createCollisionShape(pybullet.GEOM_MESH, flags=pybullet.GEOM_FORCE_CONCAVE_TRIMESH, **mesh)
         visual = c.createVisualShape(pybullet.GEOM_MESH, **mesh) if self.config.gui else -1
-        return [c.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, baseVisualShapeIndex=visual)]
+        body = c.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, baseVisualShapeIndex=visual)
+        self._seen_by_laser(body)
+        return [body]
+
+    def _seen_by_laser(self, body: int) -> None:
+        """Put a static body in the laser's filter group; it still collides as a static body."""
+        self.client.setCollisionFilterGroupMask(body, -1, _STATIC_GROUP | LASER_GROUP, ~_STATIC_GROUP)
 
     # -- commands and stepping -------------------------------------------------------------
     def set_wheel_speeds(self, left: float, right: float) -> None:
@@ -169,6 +180,7 @@ class Scene:
         body = c.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape,
                                  basePosition=[center[0], center[1], WALL_BODY_HEIGHT_M / 2],
                                  baseOrientation=c.getQuaternionFromEuler([0, 0, yaw]))
+        self._seen_by_laser(body)
         self.extra_bodies.append(body)
         return body
 

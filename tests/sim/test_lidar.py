@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ffs_bullet.sim.lidar import Lidar, LidarConfig
-from ffs_bullet.sim.scene import Scene
+from ffs_bullet.sim.scene import LASER_GROUP, Scene
 
 
 def analytic_corridor_ranges(x, y, yaw, angles, max_range):
@@ -70,3 +70,22 @@ def test_a_shorter_scan_returns_what_a_full_scan_returns_within_its_reach(steinm
     assert np.array_equal(short.hit & (short.ranges < 2.45), near)
     assert np.allclose(short.ranges[near], full.ranges[near], atol=1e-9)
     assert (short.ranges[~short.hit] == 2.5).all()
+
+
+def test_the_laser_sees_walls_and_added_obstacles_but_not_the_floor_or_the_robot(corridor):
+    with Scene(corridor, (5.0, 1.0, 0.0)) as scene:
+        lidar = Lidar(scene, LidarConfig(noise_sigma=0.0))
+        before = lidar.scan(np.random.default_rng(0))
+        lx = scene.link_position(scene.laser_link)[0]
+        scene.add_box((lx + 2.0, 1.0), (0.1, 0.1))
+        after = lidar.scan(np.random.default_rng(0))
+        ahead = np.argmin(np.abs(after.angles))
+        assert after.ranges[ahead] == pytest.approx(1.9, abs=1e-6)  # the box's near face
+        assert not before.hit[ahead] and before.ranges[ahead] == 10.0  # the far wall is 25 m away
+        # rays that pass through the robot's own links and down to the floor return nothing of theirs
+        c = scene.client
+        x, y, z = scene.link_position(scene.laser_link)
+        own = c.rayTestBatch([[x, y, z]] * 2, [[x, y, 0.0], [x, y, -0.5]], collisionFilterMask=LASER_GROUP)
+        assert all(hit[0] == -1 for hit in own)
+        unfiltered = c.rayTestBatch([[x, y, z]], [[x, y, -0.5]])
+        assert unfiltered[0][0] in (scene.robot_id, scene.floor_id)
