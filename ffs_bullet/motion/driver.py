@@ -64,7 +64,7 @@ class MotionConfig:
 def lane_clearance(position: np.ndarray, heading: float, points: np.ndarray, half_width: float) -> float:
     """Distance (m) ahead of ``position`` along ``heading`` to the first point inside the lane of
     ``half_width`` (m); ``inf`` if the lane is free."""
-    return _clearance(points - position, heading, half_width) if len(points) else math.inf
+    return _clearance(np.asarray(points, dtype=float).reshape(-1, 2) - position, heading, half_width)
 
 
 def _clearance(offsets: np.ndarray, heading: float, half_width: float) -> float:
@@ -73,7 +73,7 @@ def _clearance(offsets: np.ndarray, heading: float, half_width: float) -> float:
     dx, dy = offsets[:, 0], offsets[:, 1]
     ahead = dx * c + dy * s
     inside = (ahead > 0) & (np.abs(dy * c - dx * s) < half_width)
-    return float(np.where(inside, ahead, math.inf).min())
+    return float(np.min(ahead, where=inside, initial=math.inf))
 
 
 class StepDriver:
@@ -136,7 +136,7 @@ class StepDriver:
         if abs(err) > cfg.turn_in_place:
             v = 0.0
         else:
-            ahead = _clearance(offsets, yaw, cfg.half_width) if len(offsets) else math.inf
+            ahead = _clearance(offsets, yaw, cfg.half_width)
             room = max(0.0, min(ahead - cfg.robot_radius - 0.03, self.remaining))
             v = min(cfg.max_speed * math.cos(err), math.sqrt(2 * cfg.max_accel * room) + 0.02)
         return self._ramp(max(v, 0.0), omega, dt)
