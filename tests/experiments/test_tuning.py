@@ -284,6 +284,22 @@ def test_sigkill_at_two_moments_then_resume_ends_with_the_uninterrupted_figures(
     assert figures_of(killed) == figures_of(study), f"random kill after {delay:.2f} s"
 
 
+def test_a_kill_inside_an_ask_is_skipped_and_the_evaluations_keep_their_numbers(whole, tiny, tmp_path):
+    """A process killed while Optuna was drawing a parameter set leaves a trial with only some of
+    its parameters; the resumed study discards it and still repeats the uninterrupted one."""
+    import optuna
+
+    study, _ = whole
+    killed = tmp_path / "killed"
+    run_inline(tune_args(tiny, killed, trials=2))
+    stored = optuna.load_study(study_name="tune", storage=f"sqlite:///{killed / 'study.db'}")
+    name, distribution = next(iter(stored.trials[0].distributions.items()))
+    stored.ask({name: distribution})  # left running with one parameter of several, as a kill would
+    run_inline(tune_args(tiny, killed))
+    assert figures_of(killed) == figures_of(study)
+    assert sorted(p.stem for p in (killed / "evals").glob("t*.jsonl")) == [f"t{i:04d}" for i in range(EVALUATIONS)]
+
+
 def test_two_processes_share_one_study(tiny, tmp_path):
     shared = tmp_path / "shared"
     cmd = command(*tune_args(tiny, shared, "--no-progress", trials=3, workers=1))

@@ -27,7 +27,7 @@ from ..batch import TrialStore, finite
 from ..files import atomic_write
 from ..metrics import figures
 from . import figures as fig
-from .runner import Evaluated, Tuning, require_optuna
+from .runner import Evaluated, Tuning, evaluation_numbers, require_optuna
 
 FILES = ("best_params.yaml", "evaluations.csv", "objective.png", "importance.png", "heldout.png", "heldout.csv",
          "grid.png", "summary.json", "study.db", "study.json")
@@ -71,36 +71,39 @@ def write_report(tuning: Tuning, folder: str | Path, ev: Evaluated, requested: i
     optuna = require_optuna()
     folder = Path(folder)
     sc, obj, best = tuning.scenarios, tuning.scenarios.objective, ev.best
-    complete = sorted(ev.study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)),
-                      key=lambda t: t.number)
+    trials = ev.study.get_trials(deepcopy=False)
+    index = evaluation_numbers(trials)
+    complete = sorted((t for t in trials if t.state == optuna.trial.TrialState.COMPLETE), key=lambda t: t.number)
+    best_number = index[best.number]
     names = tuple(d.name for d in tuning.dimensions)
     best_params = dict(tuning.space.params(best.params))
     default_obj = obj.value(ev.default_rows)
     heldout = {"best": ev.heldout_best, "default": ev.heldout_default}
     held = {k: obj.value(v) if v else None for k, v in heldout.items()}
 
-    atomic_write(folder / "evaluations.csv", _csv([_evaluation(folder, tuning, t, names) for t in complete]))
+    atomic_write(folder / "evaluations.csv", _csv([_evaluation(folder, tuning, t, index[t.number], names)
+                                                   for t in complete]))
     atomic_write(folder / "best_params.yaml", (
-        f"# Best parameters of {tuning.controller} from ffs-bullet tune: evaluation #{best.number} of "
+        f"# Best parameters of {tuning.controller} from ffs-bullet tune: evaluation #{best_number} of "
         f"{len(complete)} on {sc.name},\n# objective {best.value:.4g} ({obj.describe()}); defaults "
         f"{default_obj:.4g}.\n# Use: ffs-bullet run --controller {tuning.controller} --params best_params.yaml\n"
         + yaml.safe_dump({"controller": tuning.controller, "params": best_params}, sort_keys=False)))
     title = f"{tuning.controller} on {sc.name}: {'grid' if tuning.grid else 'TPE'}, seed {tuning.seed}"
-    atomic_write(folder / "objective.png", fig.objective_png([t.number for t in complete],
+    atomic_write(folder / "objective.png", fig.objective_png([index[t.number] for t in complete],
                                                              [t.value for t in complete], default_obj, title))
     imp, caveat = importance(optuna, ev.study, names)
     atomic_write(folder / "importance.png", fig.importance_png(
         imp, f"{title} ({len(complete)} evaluations, PED-ANOVA)" + (f"\n{caveat}" if caveat else "")))
-    per_held = _heldout(folder, sc, heldout, held, best.number) if sc.heldout else {}
+    per_held = _heldout(folder, sc, heldout, held, best_number) if sc.heldout else {}
     if tuning.grid:
         points = {tuple(t.params[n] for n in names): t.value for t in complete}
         axes = [(a.name, list(a.values), a.dimension.log) for a in tuning.grid]
         atomic_write(folder / "grid.png", fig.grid_png(axes, points, title))
 
-    best_rows = evaluation_rows(folder, tuning, best.number)
+    best_rows = evaluation_rows(folder, tuning, best_number)
     summary = finite({
         "best_params": best_params, "best_objective": best.value, "default_objective": default_obj,
-        "heldout_best": held["best"], "heldout_default": held["default"], "best_evaluation": best.number,
+        "heldout_best": held["best"], "heldout_default": held["default"], "best_evaluation": best_number,
         "evaluations": len(complete), "requested": requested, "controller": tuning.controller,
         "scenarios": sc.path, "objective": obj.describe(), "sampler": "grid" if tuning.grid else "tpe",
         "seed": tuning.seed, "tuning": {"best": scenario_figures(sc.tuning, sc.starts, best_rows, obj),
@@ -113,13 +116,13 @@ def write_report(tuning: Tuning, folder: str | Path, ev: Evaluated, requested: i
     return summary
 
 
-def _evaluation(folder: Path, tuning: Tuning, trial, names: tuple[str, ...]) -> dict:
-    """One row of evaluations.csv."""
-    rows = evaluation_rows(folder, tuning, trial.number)
+def _evaluation(folder: Path, tuning: Tuning, trial, number: int, names: tuple[str, ...]) -> dict:
+    """One row of evaluations.csv: evaluation ``number``, Optuna's ``trial``."""
+    rows = evaluation_rows(folder, tuning, number)
     f = figures(rows)
     per = scenario_figures(tuning.scenarios.tuning, tuning.scenarios.starts, rows, tuning.scenarios.objective)
     seconds = (trial.datetime_complete - trial.datetime_start).total_seconds() if trial.datetime_start else None
-    return {"number": trial.number, "objective": trial.value, "trials": f["trials"],
+    return {"number": number, "objective": trial.value, "trials": f["trials"],
             "errors": f["failures"].get("error", 0), "success_rate": f["success_rate"],
             "cost_indicator_median": f["cost_indicator_median"],
             **{f"objective {k}": v["objective"] for k, v in per.items()},

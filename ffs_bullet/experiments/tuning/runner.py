@@ -13,10 +13,13 @@ set's objective. In the study folder ``DIR``:
 
 Resume: an evaluation left running by a killed process (its lock is free) is finished first,
 with the parameters it was given, reusing its trials already on disk; only trials in flight
-are lost. Each ask seeds a fresh sampler from (seed, evaluations complete, evaluations
-running), so with one tuning process the study is the same, evaluation for evaluation,
-whether it ran through or was killed and resumed, and whatever ``--workers`` or backend. A
-grid study enqueues its points instead, in order (first axis slowest), skipping those taken.
+are lost. A process killed inside Optuna's ask leaves a trial with only some parameters: it is
+marked failed and is not an evaluation. Evaluations are numbered in order over the study's
+other trials, so the numbers (and the ``evals`` file names) do not depend on such kills. Each
+ask seeds a fresh sampler from (seed, evaluations complete, evaluations running), so with one
+tuning process the study is the same, evaluation for evaluation, whether it ran through or
+was killed and resumed, and whatever ``--workers`` or backend. A grid study enqueues its
+points instead, in order (first axis slowest), skipping those taken.
 """
 
 from __future__ import annotations
@@ -243,21 +246,21 @@ def run_tuning(tuning: Tuning, folder: str | Path, trials: int, *, workers: int 
 
 def _next(optuna, study, tuning: Tuning, ev: Evaluator, requested: int):
     """Under the study's claim lock: an abandoned evaluation to finish, else a new one to ask,
-    as (number, params, lock); "wait" while other processes finish the last ones; else None."""
+    as (evaluation, trial number, params, lock); "wait" while other processes finish the last
+    ones; else None."""
     state = optuna.trial.TrialState
     lock = hold(ev.folder.parent / "claim.lock")
     try:
+        for t in study.get_trials(deepcopy=False, states=(state.RUNNING,)):
+            if set(t.params) != set(tuning.distributions()):  # its process died inside ask() (we hold the lock)
+                study.tell(t.number, state=state.FAIL)
         trials = study.get_trials(deepcopy=False)
+        index = evaluation_numbers(trials)
         running = [t for t in trials if t.state == state.RUNNING]
         for t in running:
-            mine = ev.lock(f"t{t.number:04d}", block=False)
-            if mine is None:
-                continue
-            if set(t.params) != set(tuning.distributions()):  # killed inside ask(): never evaluated
-                study.tell(t.number, state=state.FAIL)
-                mine.close()
-                continue
-            return t.number, t.params, mine
+            mine = ev.lock(f"t{index[t.number]:04d}", block=False)
+            if mine is not None:
+                return index[t.number], t.number, t.params, mine
         complete = [t for t in trials if t.state == state.COMPLETE]
         if len(complete) + len(running) >= requested:
             return "wait" if running else None
@@ -267,28 +270,40 @@ def _next(optuna, study, tuning: Tuning, ev: Evaluator, requested: int):
             taken = [t.params for t in complete + running]
             study.enqueue_trial(next(p for p in tuning.grid_points() if p not in taken))
         trial = study.ask(tuning.distributions())
-        return trial.number, trial.params, ev.lock(f"t{trial.number:04d}")
+        evaluation = len(complete) + len(running)
+        return evaluation, trial.number, trial.params, ev.lock(f"t{evaluation:04d}")
     finally:
         lock.close()
 
 
-def _evaluate(study, tuning: Tuning, ev: Evaluator, number: int, values: dict, lock, requested: int, say) -> None:
-    """Run evaluation ``number`` with ``values`` and tell the study; then free its lock."""
+def _evaluate(study, tuning: Tuning, ev: Evaluator, evaluation: int, number: int, values: dict, lock,
+              requested: int, say) -> None:
+    """Run evaluation ``evaluation`` (Optuna trial ``number``) with ``values`` and tell the
+    study; then free its lock."""
     try:
         t0 = time.perf_counter()
-        rows, had = ev.rows(f"t{number:04d}", tuning.specs("tuning", tuning.space.params(values)))
+        rows, had = ev.rows(f"t{evaluation:04d}", tuning.specs("tuning", tuning.space.params(values)))
         value = tuning.scenarios.objective.value(rows)
         study.tell(number, value)
     finally:
         lock.close()
     ok = sum(1 for r in rows if r.get("success"))
     errors = sum(1 for r in rows if r.get("status") == "error")
-    complete = [t for t in study.get_trials(deepcopy=False) if t.state.name == "COMPLETE"]
+    trials = study.get_trials(deepcopy=False)
+    index = evaluation_numbers(trials)
+    complete = [t for t in trials if t.state.name == "COMPLETE"]
     best = best_trial(complete)
     notes = [f"{errors} raised or crashed twice"] * bool(errors) + [f"{had} trials resumed"] * bool(had)
-    say(f"evaluation #{number} ({len(complete)}/{requested}): objective {value:.3f}, {ok}/{len(rows)} succeeded"
-        + "".join(f", {n}" for n in notes) + f"; best {best.value:.3f} (#{best.number}); "
+    say(f"evaluation #{evaluation} ({len(complete)}/{requested}): objective {value:.3f}, {ok}/{len(rows)} succeeded"
+        + "".join(f", {n}" for n in notes) + f"; best {best.value:.3f} (#{index[best.number]}); "
         f"{time.perf_counter() - t0:.1f} s")
+
+
+def evaluation_numbers(trials) -> dict[int, int]:
+    """Optuna trial number -> evaluation number: the trials in order, without those marked
+    failed (asks a kill interrupted) and those still queued."""
+    kept = sorted(t.number for t in trials if t.state.name not in ("FAIL", "WAITING"))
+    return {number: i for i, number in enumerate(kept)}
 
 
 def best_trial(complete: list):
