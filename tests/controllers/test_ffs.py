@@ -38,6 +38,33 @@ def test_discarded_area_stops_at_walls():
     assert not in_sorted(i2[c2[:, 1] > 3.0], ffs2.discarded).any()
 
 
+def test_cells_a_refined_wall_line_cuts_are_still_seen():
+    """S_k keeps what earlier scans saw while the fused wall line moves as scans refine it: here
+    the east wall is first seen 4 mm beyond the centres of the last column of cells (x = 6.1 m)
+    and then 2 mm short of them. Those cells are seen all the same (their near side is in line
+    of sight), so with weak RSS the whole room goes to D; testing only the centres would leave
+    the column as candidates the robot can neither see nor reach. (Walls at an angle to the grid
+    leave such cells all along them.)"""
+    def room(east):
+        corners = np.array([[0, 0], [east, 0], [east, 4], [0, 4]], float)
+        return np.hstack([corners, np.roll(corners, -1, axis=0)])
+
+    ffs = make_controller("ffs", {"restart": False})
+    ffs.reset(TaskInfo(calibration=Calibration(-35.9)), np.random.default_rng(0))
+    # strong RSS (d_hat 0.6 m) while the wall is mapped, then weak (d_hat 30 m) 3 m away
+    for k, (east, x, y, rss) in enumerate([(6.104, 1.5, 1.0, -36.0), (6.097, 1.5, 1.5, -36.0),
+                                           (6.097, 1.5, 2.0, -36.0), (6.097, 1.5, 2.5, -36.0),
+                                           (6.097, 4.5, 2.0, -70.0)]):
+        pose = (x, y, 0.0)
+        decision = ffs.decide(Observation(time=float(k), step=k, pose=pose, scan=synthetic_scan(room(east), pose),
+                                          rss=np.full(10, rss)))
+    east_line = ffs.map.lines[np.argmax(ffs.map.lines[:, [0, 2]].min(axis=1))]
+    assert 6.097 < east_line[0] < 6.1 and 6.097 < east_line[2] < 6.1
+    centres, ids = ffs.map.detected_cells(ffs.params.cell_size)
+    assert np.isclose(centres[:, 0].max(), 6.1) and decision.reason == "all_discarded"
+    assert len(ffs.discarded) == len(ids)
+
+
 def test_restart_forgets_the_discarded_area_when_nothing_is_left():
     ffs, decision = ffs_after_one_scan((9.0, 1.0, 0.0), -70.0)
     assert not decision.done and ffs.restarts == 1 and len(ffs.discarded) == 0

@@ -247,14 +247,22 @@ class FFSController(Controller):
         return self._roomy[1]
 
     def _discard(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float) -> None:
-        """Eqs. (5)-(6): add the cells within d_hat (m) that the robot sees to D."""
+        """Eqs. (5)-(6): add the cells within d_hat (m) that the robot sees to D.
+
+        Reading taken: a cell is seen when its side nearest the robot is, i.e. the line of sight
+        is tested to the point half a cell short of the centre. A cell that a mapped wall cuts
+        (its centre between the fitted line and the laser's hits, where a grid not aligned with
+        the walls puts centres) would otherwise never be seen and stay a candidate for good,
+        one the robot cannot reach either."""
         if d_hat <= 0 or len(ids) == 0:
             return
         d = centres - here
-        near = (np.einsum("ij,ij->i", d, d) < d_hat * d_hat) & ~in_sorted(ids, self.discarded)
+        r2 = np.einsum("ij,ij->i", d, d)
+        near = (r2 < d_hat * d_hat) & ~in_sorted(ids, self.discarded)
         if not near.any():
             return
-        seen = self.map.visible_from(here, centres[near], max_distance=d_hat)
+        short = np.maximum(0.0, 1.0 - 0.5 * self.params.cell_size / np.sqrt(r2[near]))
+        seen = self.map.visible_from(here, here + d[near] * short[:, None], max_distance=d_hat)
         new = ids[near][seen]  # ascending, like every id list of the map, and none in D yet
         if len(new):
             at = np.searchsorted(self.discarded, new)
