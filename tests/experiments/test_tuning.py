@@ -264,7 +264,9 @@ def test_sigkill_at_two_moments_then_resume_ends_with_the_uninterrupted_figures(
     study, summary = whole
     killed = tmp_path / "killed"
     cmd = command(*tune_args(tiny, killed, "--no-progress"))
-    delay = random.uniform(0.0, 3.0)
+    # a moment while the second process still has work: what is left after the first kill takes
+    # it about two thirds of the whole study's time, on top of its start-up
+    delay = random.uniform(0.0, 0.6) * summary["elapsed_s"]
     for moment in ("mid-evaluation", "random"):
         proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         deadline = time.monotonic() + 60
