@@ -1,5 +1,5 @@
 # Best parameters of ffs from ffs-bullet tune: evaluation #8 of 60 on steinman6_office,
-# objective 2.395 (mean over the trials of the cost indicator; a failed trial counts max(60, its cost indicator)); defaults 3.955.
+# objective 2.412 (mean over the trials of the cost indicator; a failed trial counts max(60, its cost indicator)); defaults 3.955.
 # Use: ffs-bullet run --controller ffs --params best_params.yaml
 controller: ffs
 params:
