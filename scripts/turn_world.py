@@ -13,8 +13,9 @@ import sys
 
 import yaml
 
+from ffs_bullet.config import load_yaml
 from ffs_bullet.errors import InputError
-from ffs_bullet.world import load_world
+from ffs_bullet.world import parse_world, resolve_world
 
 
 def turned(doc: dict, degrees: float, shift: tuple[float, float]) -> dict:
@@ -37,27 +38,29 @@ def turned(doc: dict, degrees: float, shift: tuple[float, float]) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("world", help="world YAML file")
+    parser.add_argument("world", help="world name or YAML file")
     parser.add_argument("out", help="where to write the turned copy")
     parser.add_argument("--degrees", type=float, default=37.0, help="turn (degrees, counter-clockwise; default 37)")
     parser.add_argument("--shift", default="0,0", help="then move by X,Y (m; default 0,0)")
     args = parser.parse_args(argv)
     try:
-        load_world(args.world)  # refuse what the loader refuses, with its message
         shift = tuple(float(v) for v in args.shift.split(","))
         if len(shift) != 2:
             raise ValueError
-    except InputError as exc:
-        print(f"turn_world: error: {exc}", file=sys.stderr)
-        return 2
     except ValueError:
         print(f"turn_world: error: --shift: expected X,Y in metres, got '{args.shift}'", file=sys.stderr)
         return 2
-    with open(args.world) as fh:
-        doc = yaml.safe_load(fh)
+    try:
+        path = resolve_world(args.world)
+        doc = load_yaml(path)
+        parse_world(doc, str(path))  # refuse what the loader refuses, with its message
+        copy = turned(doc, args.degrees, shift)
+        parse_world(copy, args.out)  # and a copy it would refuse (moved beyond its coordinate limit)
+    except InputError as exc:
+        print(f"turn_world: error: {exc}", file=sys.stderr)
+        return 2
     with open(args.out, "w") as fh:
-        yaml.safe_dump(turned(doc, args.degrees, shift), fh, sort_keys=False)
-    load_world(args.out)
+        yaml.safe_dump(copy, fh, sort_keys=False)
     print(args.out)
     return 0
 

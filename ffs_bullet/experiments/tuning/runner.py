@@ -270,7 +270,7 @@ def _next(optuna, study, tuning: Tuning, ev: Evaluator, requested: int):
             taken = [t.params for t in complete + running]
             study.enqueue_trial(next(p for p in tuning.grid_points() if p not in taken))
         trial = study.ask(tuning.distributions())
-        evaluation = len(complete) + len(running)
+        evaluation = len(complete) + len(running)  # = evaluation_numbers(...)[trial.number]: failed asks are gone
         return evaluation, trial.number, trial.params, ev.lock(f"t{evaluation:04d}")
     finally:
         lock.close()
