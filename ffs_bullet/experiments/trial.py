@@ -1,6 +1,8 @@
 """One trial: a robot in a fresh scene searches for one source until success or a named failure.
 
-The loop runs at ``control_hz``. When the motion layer has finished a step the robot senses
+:class:`TrialSession` sets a trial up and runs it one decision at a time (``observe`` then
+``act``); :func:`run_trial` is that loop with the spec's controller deciding. The loop runs at
+``control_hz``. When the motion layer has finished a step the robot senses
 (laser scan, RSS readings at the antenna) and the controller decides the next step; between
 decisions the laser scans at ``laser_hz`` for obstacle avoidance. Rays are cast only as far as
 their readers look: the motion layer (``OBSTACLE_SCAN_RANGE_M``) and, at decisions, the
@@ -169,28 +171,83 @@ def choose_start(plan: FloorPlan, source, spec: TrialSpec, rng: np.random.Genera
 def run_trial(spec: TrialSpec, settings: TrialSettings = TrialSettings(), plan: FloorPlan | None = None,
               log: TrajectoryLog | None = None) -> TrialResult:
     """Run one trial headless and return its result; ``log`` (if given) records the trajectory."""
-    wall_start = time.perf_counter()
-    plan = plan or load_world(spec.world)
-    source = plan.source(spec.source)
-    streams = trial_streams(spec.seed, spec.trial)
-    start = choose_start(plan, source, spec, streams["start"])
-    controller = make_controller(spec.controller, dict(spec.params))
-    radio = _make_radio(plan, source, settings) if controller.uses_radio else None
-    task = TaskInfo(step_length=settings.step_length, success_radius=SUCCESS_RADIUS_M,
-                    laser_range=settings.lidar.max_range, robot_radius=settings.motion.robot_radius,
-                    calibration=radio.calibration if radio else None)
-    controller.reset(task, streams["controller"])
-    if controller.privileged:
-        controller.bind_world(plan, source)
-    with Scene(plan, start, settings.sim) as scene:
-        loop = _Loop(scene, plan, source, controller, radio, settings, streams, log)
-        reason = loop.run()
-        loop.info.update(controller.diagnose(source.position))
-        if reason != "success" and loop.info.get("source_discarded"):
-            loop.info["failure"] = reason
+    with TrialSession(spec, settings, plan=plan, log=log) as session:
+        controller = session.controller
+        obs = session.observe()
+        while obs is not None:
+            t0 = time.perf_counter()
+            decision = controller.decide(obs)
+            session.act(decision, decide_seconds=time.perf_counter() - t0)
+            obs = session.observe()
+        return session.result()
+
+
+class TrialSession:
+    """One trial set up and run a decision at a time: ``observe`` drives the current step to its
+    end and returns the next observation (``None`` once the trial has ended), ``act`` starts
+    the next step from a decision, ``result`` judges the trial. :func:`run_trial` is this loop
+    with the spec's controller deciding; other deciders (an environment's agent) use the same
+    session, so every trial runs the same physics, sensors, budgets and failure rules.
+
+    The session owns its scene: close it (or use it as a context manager).
+    """
+
+    def __init__(self, spec: TrialSpec, settings: TrialSettings = TrialSettings(), plan: FloorPlan | None = None,
+                 log: TrajectoryLog | None = None):
+        self.wall_start = time.perf_counter()
+        self.spec, self.settings = spec, settings
+        self.plan = plan or load_world(spec.world)
+        self.source = self.plan.source(spec.source)
+        self.streams = trial_streams(spec.seed, spec.trial)
+        self.start = choose_start(self.plan, self.source, spec, self.streams["start"])
+        self.controller = make_controller(spec.controller, dict(spec.params))
+        radio = _make_radio(self.plan, self.source, settings) if self.controller.uses_radio else None
+        self.task = TaskInfo(step_length=settings.step_length, success_radius=SUCCESS_RADIUS_M,
+                             laser_range=settings.lidar.max_range, robot_radius=settings.motion.robot_radius,
+                             calibration=radio.calibration if radio else None)
+        self.controller.reset(self.task, self.streams["controller"])
+        if self.controller.privileged:
+            self.controller.bind_world(self.plan, self.source)
+        self.scene = Scene(self.plan, self.start, settings.sim)
+        try:
+            self.loop = _Loop(self.scene, self.plan, self.source, self.controller, radio, settings, self.streams, log)
+        except BaseException:
+            self.scene.close()
+            raise
+        self.reason: str | None = None
+
+    def observe(self):
+        """Drive until the robot is ready for a decision and return what it senses there, or
+        ``None`` when the trial has ended (``reason`` says why)."""
+        if self.reason is None:
+            self.reason = self.loop.drive()
+        return None if self.reason is not None else self.loop.observe()
+
+    def act(self, decision, decide_seconds: float = 0.0) -> None:
+        """Start the step ``decision`` asks for (the observation it answers is the latest)."""
+        if self.reason is not None:
+            raise RuntimeError("the trial has ended")
+        self.reason = self.loop.act(decision, decide_seconds)
+
+    def result(self) -> TrialResult:
+        """The trial's result once it has ended (the controller's diagnosis included)."""
+        if self.reason is None:
+            raise RuntimeError("the trial has not ended")
+        reason, info = self.reason, self.loop.info
+        info.update(self.controller.diagnose(self.source.position))
+        if reason != "success" and info.get("source_discarded"):
+            info["failure"] = reason
             reason = "source_discarded"
-        result = loop.result(reason, spec, start, wall_start)
-    return result
+        return self.loop.result(reason, self.spec, self.start, self.wall_start)
+
+    def close(self) -> None:
+        self.scene.close()
+
+    def __enter__(self) -> "TrialSession":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
 
 def _make_radio(plan, source, settings: TrialSettings):
@@ -224,6 +281,17 @@ class _Loop:
         self.faults = None
         if settings.faults is not None and settings.faults.active:
             self.faults = settings.faults.start(scene, plan, self.fault_rng, (x, y), self.goal)
+        cfg = settings.sim
+        self.dt = 1.0 / cfg.control_hz
+        self.scan_every = max(1, round(cfg.control_hz / settings.laser_hz))
+        self.rss_every = round(cfg.control_hz / settings.rss_hz) if settings.rss_hz and radio else 0
+        self.trail_xy: list = []
+        self.trail_taken: list = []
+        self.true = scene.pose()
+        self.anchor, self.anchor_time, self.roam = self.true[:2], 0.0, 0.0
+        self.tick = 0
+        self.believed = self.true
+        self.obs = None
 
     def believed_pose(self, true_pose):
         """The pose the robot believes: the simulator's, unless pose faults corrupt it."""
@@ -249,76 +317,89 @@ class _Loop:
         self.points = scan.hit_points()
         return scan
 
-    def run(self) -> str:
+    def drive(self) -> str | None:
+        """Run control ticks until the motion layer has finished its step; the reason if the
+        trial ends first (checked before every tick), else ``None``."""
+        while True:
+            reason = self._ended()
+            if reason:
+                return reason
+            believed = self.believed = self.believed_pose(self.true)
+            if not self.driver.active:
+                return "decision_budget" if self.decisions >= self.max_decisions else None
+            if self.tick % self.scan_every == 0:
+                self.scan(believed, OBSTACLE_SCAN_RANGE_M)
+            if self.rss_every and self.tick % self.rss_every == 0:
+                self.trail_xy.append(believed[:2])
+                self.trail_taken.append(self.take_rss())
+            self._tick(believed)
+
+    def observe(self):
+        """Sense at a decision: a scan as far as the controller looks, the readings here and the
+        trail read while driving."""
         from ..observation import Observation
 
-        cfg = self.settings.sim
-        dt = 1.0 / cfg.control_hz
-        scan_every = max(1, round(cfg.control_hz / self.settings.laser_hz))
-        rss_every = round(cfg.control_hz / self.settings.rss_hz) if self.settings.rss_hz and self.radio else 0
-        trail_xy, trail_taken = [], []
+        believed = self.believed
+        scan = self.scan(believed, max(self.controller.scan_reach(), OBSTACLE_SCAN_RANGE_M))
+        if self.radio is not None:
+            readings = self.complete_rss(self.trail_taken + [self.take_rss()])
+            rss, trail = readings[-1], readings[:-1]
+        else:
+            rss, trail = np.empty(0), np.empty((0, 0))
+        self.obs = Observation(time=self.scene.time, step=self.decisions, pose=believed, scan=scan, rss=rss,
+                               trail_positions=np.array(self.trail_xy).reshape(-1, 2), trail_rss=trail)
+        self.trail_xy, self.trail_taken = [], []
+        return self.obs
+
+    def act(self, decision, decide_seconds: float) -> str | None:
+        """Start the step of ``decision`` (the answer to the latest observation) and run its
+        first tick; the reason if the decision ends the trial."""
+        obs = self.obs
+        self.decide_seconds.append(decide_seconds)
+        self.decisions += 1
+        if self.log is not None:
+            self.log.decision(obs, decision, self.controller)
+        if decision.done:
+            self.info.update(decision.info)
+            return decision.reason or "controller_done"
+        self.driver.start(decision.heading, decision.step_length, obs.pose, odometry=self.true[:2])
+        self._tick(obs.pose)
+        return None
+
+    def _ended(self) -> str | None:
+        """Success or an exhausted budget at the current true pose, else ``None``."""
+        true = self.true
+        if math.hypot(true[0] - self.goal[0], true[1] - self.goal[1]) < SUCCESS_RADIUS_M:
+            return "success"
+        if self.path_length > self.max_travel:
+            return "travel_budget"
+        if self.scene.time > self.max_time:
+            return "time_budget"
+        budget = self.settings.budget
+        if self.scene.time - self.anchor_time > budget.stuck_time:
+            if self.roam < budget.stuck_radius:
+                return "stuck"
+            self.anchor, self.anchor_time, self.roam = true[:2], self.scene.time, 0.0
+        return None
+
+    def _tick(self, believed) -> None:
+        """One control period: the motion layer's command, the physics, the bookkeeping."""
+        motion, cfg = self.settings.motion, self.settings.sim
         r, b = self.robot.wheel_radius, self.robot.wheel_separation
-        wheel_max = cfg.wheel_max_speed
-        motion = self.settings.motion
-        true = self.scene.pose()
-        last = true[:2]
-        anchor, anchor_time, roam = true[:2], 0.0, 0.0
-        tick = 0
-        while True:
-            dist = math.hypot(true[0] - self.goal[0], true[1] - self.goal[1])
-            if dist < SUCCESS_RADIUS_M:
-                return "success"
-            if self.path_length > self.max_travel:
-                return "travel_budget"
-            if self.scene.time > self.max_time:
-                return "time_budget"
-            if self.scene.time - anchor_time > self.settings.budget.stuck_time:
-                if roam < self.settings.budget.stuck_radius:
-                    return "stuck"
-                anchor, anchor_time, roam = true[:2], self.scene.time, 0.0
-            believed = self.believed_pose(true)
-            if not self.driver.active:
-                if self.decisions >= self.max_decisions:
-                    return "decision_budget"
-                scan = self.scan(believed, max(self.controller.scan_reach(), OBSTACLE_SCAN_RANGE_M))
-                if self.radio is not None:
-                    readings = self.complete_rss(trail_taken + [self.take_rss()])
-                    rss, trail = readings[-1], readings[:-1]
-                else:
-                    rss, trail = np.empty(0), np.empty((0, 0))
-                obs = Observation(time=self.scene.time, step=self.decisions, pose=believed, scan=scan, rss=rss,
-                                  trail_positions=np.array(trail_xy).reshape(-1, 2), trail_rss=trail)
-                trail_xy, trail_taken = [], []
-                t0 = time.perf_counter()
-                decision = self.controller.decide(obs)
-                self.decide_seconds.append(time.perf_counter() - t0)
-                self.decisions += 1
-                if self.log is not None:
-                    self.log.decision(obs, decision, self.controller)
-                if decision.done:
-                    self.info.update(decision.info)
-                    return decision.reason or "controller_done"
-                self.driver.start(decision.heading, decision.step_length, believed, odometry=true[:2])
-            else:
-                if tick % scan_every == 0:
-                    self.scan(believed, OBSTACLE_SCAN_RANGE_M)
-                if rss_every and tick % rss_every == 0:
-                    trail_xy.append(believed[:2])
-                    trail_taken.append(self.take_rss())
-            v, w = self.driver.update(believed, self.points, dt, odometry=true[:2])
-            v, w = limit_command(v, w, motion.max_speed, motion.max_turn_rate, wheel_max, r, b)
-            left, right = wheel_speeds(v, w, r, b)
-            self.scene.set_wheel_speeds(left, right)
-            if self.faults:
-                self.faults.tick(self.scene.time)
-            self.scene.step()
-            tick += 1
-            true = self.scene.pose()
-            self.path_length += math.hypot(true[0] - last[0], true[1] - last[1])
-            roam = max(roam, math.dist(true[:2], anchor))
-            last = true[:2]
-            if self.log is not None:
-                self.log.tick(self.scene.time, true, v, w, left, right)
+        v, w = self.driver.update(believed, self.points, self.dt, odometry=self.true[:2])
+        v, w = limit_command(v, w, motion.max_speed, motion.max_turn_rate, cfg.wheel_max_speed, r, b)
+        left, right = wheel_speeds(v, w, r, b)
+        self.scene.set_wheel_speeds(left, right)
+        if self.faults:
+            self.faults.tick(self.scene.time)
+        self.scene.step()
+        self.tick += 1
+        last, true = self.true, self.scene.pose()
+        self.path_length += math.hypot(true[0] - last[0], true[1] - last[1])
+        self.roam = max(self.roam, math.dist(true[:2], self.anchor))
+        self.true = true
+        if self.log is not None:
+            self.log.tick(self.scene.time, true, v, w, left, right)
 
     def result(self, reason: str, spec: TrialSpec, start, wall_start: float) -> TrialResult:
         x, y, yaw = self.scene.pose()

@@ -3,7 +3,7 @@ import pytest
 
 from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.recording import TrajectoryLog
-from ffs_bullet.experiments.trial import Budget, TrialSettings, TrialSpec, run_trial, trial_streams
+from ffs_bullet.experiments.trial import Budget, TrialSession, TrialSettings, TrialSpec, run_trial, trial_streams
 
 
 def run_logged(spec, settings=TrialSettings()):
@@ -41,3 +41,32 @@ def test_fixed_start_and_budget_failure():
 def test_start_inside_a_wall_is_refused():
     with pytest.raises(InputError, match="inside a wall"):
         run_trial(TrialSpec(world="corridor", source="A", controller="oracle", start=(0.0, 1.0)))
+
+
+def test_a_session_stepped_by_hand_is_the_trial_run_trial_runs():
+    spec = TrialSpec(world="corridor", source="A", controller="ffs", seed=3, start=(4.0, 1.0))
+    expected, ticks = run_logged(spec)
+    log = TrajectoryLog()
+    with TrialSession(spec, log=log) as session:
+        decisions = 0
+        obs = session.observe()
+        while obs is not None:
+            assert obs.step == decisions
+            session.act(session.controller.decide(obs))
+            decisions += 1
+            obs = session.observe()
+        assert session.observe() is None
+        with pytest.raises(RuntimeError):
+            session.act(None)
+        result = session.result()
+    assert decisions == expected.steps and result.reason == expected.reason
+    assert result.final_pose == expected.final_pose and result.path_length_m == expected.path_length_m
+    for k, v in log.arrays().items():
+        assert np.array_equal(v, ticks[k]), k
+
+
+def test_a_session_cannot_be_judged_before_it_ends():
+    with TrialSession(TrialSpec(world="corridor", source="A", controller="oracle", seed=1)) as session:
+        assert session.observe() is not None
+        with pytest.raises(RuntimeError):
+            session.result()
