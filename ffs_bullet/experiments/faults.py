@@ -3,7 +3,8 @@
 A :class:`FaultSpec` (YAML or ``--fault NAME=VALUE``) is frozen and validated; the trial runner
 calls :meth:`FaultSpec.start` once per trial with the trial's fault stream, and the returned
 :class:`ActiveFaults` filters every pose, scan and RSS reading and counts what it did. All
-randomness comes from that stream, so faults are reproducible under the trial's seed.
+randomness comes from that stream (the RSS faults from the radio's, which the runner passes),
+so faults are reproducible under the trial's seed.
 
 Rates are probabilities per beam or per reading; distances in m, angles in rad, times in s.
 """
@@ -160,15 +161,17 @@ class ActiveFaults:
         self.counts["beams_spurious"] += int(spurious.sum())
         return replace(scan, ranges=ranges, hit=hit)
 
-    def rss_draw(self, n: int):
+    def rss_draw(self, n: int, rng: np.random.Generator):
         """The RSS faults of ``n`` readings taken now, for :meth:`rss_apply` once the readings are
-        complete: the spike added to each (dB) and which drop out; None without RSS faults."""
+        complete: the spike added to each (dB) and which drop out; None without RSS faults. They
+        come from ``rng``, the radio's own stream, so that whether a radio reads shifts none of
+        the other faults' draws."""
         s = self.spec
         if not (s.rss_dropout or s.rss_spike) or n == 0:
             return None
-        spike = self.rng.random(n) < s.rss_spike
-        add = np.where(spike, s.rss_spike_db * self.rng.choice([-1.0, 1.0], n), 0.0)
-        drop = self.rng.random(n) < s.rss_dropout
+        spike = rng.random(n) < s.rss_spike
+        add = np.where(spike, s.rss_spike_db * rng.choice([-1.0, 1.0], n), 0.0)
+        drop = rng.random(n) < s.rss_dropout
         self.counts["rss_spiked"] += int(spike.sum())
         self.counts["rss_dropped"] += int(drop.sum())
         return add, drop

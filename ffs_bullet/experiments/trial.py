@@ -7,12 +7,13 @@
 decisions the laser scans at ``laser_hz`` for obstacle avoidance. Rays are cast only as far as
 their readers look: the motion layer (``OBSTACLE_SCAN_RANGE_M``) and, at decisions, the
 controller (``Controller.scan_reach``: the full laser range for FFS, none for the RSS-only
-searchers and the oracle); the returns within that distance are those of a full-range scan. The motion layer steers by the believed pose but measures the length it
-has driven by wheel odometry (taken as the simulator's motion: pose faults corrupt the pose
-estimate, not the odometry). The trial ends with
-``reason`` = ``success`` (robot-source distance < 0.6096 m), ``travel_budget``,
-``time_budget``, ``decision_budget``, ``stuck`` (``stuck_time`` s within ``stuck_radius`` of one
-spot) or a reason the controller gives (e.g. FFS's ``looping``). A failed trial whose controller
+searchers and the oracle); the returns within that distance are those of a full-range scan, and
+the returns the motion layer reads are the same bit for bit however far a scan goes (a longer
+ray is cast in two legs, see :meth:`Lidar.scan`). The motion layer steers by the believed pose
+but measures the length it has driven by wheel odometry (taken as the simulator's motion: pose
+faults corrupt the pose estimate, not the odometry). The trial ends with ``reason`` =
+``success`` (robot-source distance < 0.6096 m), ``travel_budget``, ``time_budget``,
+``decision_budget``, ``stuck`` (``stuck_time`` s within ``stuck_radius`` of one spot) or a reason the controller gives (e.g. FFS's ``looping``). A failed trial whose controller
 had discarded the true source (FFS) ends with ``source_discarded``; ``info["failure"]`` keeps the
 reason it would have had.
 
@@ -22,8 +23,11 @@ distance, where the travel is the path driven plus the final straight distance t
 lower edge of the paper's [1, 5] bins, and no trial scores below 1.
 
 Randomness: one ``SeedSequence([seed, trial])`` per trial, split into independent streams for
-the start, the sensors, the controller and the faults, so the same seed and trial give the same
-trajectory bit for bit, and the same start for every controller (a paired comparison).
+the start, the laser, the controller, the faults and the radio, so the same seed and trial give
+the same trajectory bit for bit, and the same start for every controller (a paired comparison).
+Each sensor draws from its own stream (the radio's readings and their faults from ``radio``), so
+whether a radio reads at all (the oracle has none) shifts no other draw: a trial decided by
+someone else (an environment's agent that reads RSS) drives as the controller's trial would.
 """
 
 from __future__ import annotations
@@ -44,7 +48,7 @@ from ..sim.scene import Scene, SimConfig
 from ..world import SUCCESS_RADIUS_M, FloorPlan, load_world, sample_starts
 from .recording import TrajectoryLog
 
-STREAMS = ("start", "sensors", "controller", "faults")
+STREAMS = ("start", "laser", "controller", "faults", "radio")
 
 
 @dataclass(frozen=True)
@@ -189,18 +193,20 @@ class TrialSession:
     with the spec's controller deciding; other deciders (an environment's agent) use the same
     session, so every trial runs the same physics, sensors, budgets and failure rules.
 
+    ``controller`` (a :class:`~ffs_bullet.controllers.Controller`) replaces the spec's: the loop
+    asks it whether to build a radio and how far to cast the decision scan, and for its diagnosis.
     The session owns its scene: close it (or use it as a context manager).
     """
 
     def __init__(self, spec: TrialSpec, settings: TrialSettings = TrialSettings(), plan: FloorPlan | None = None,
-                 log: TrajectoryLog | None = None):
+                 log: TrajectoryLog | None = None, controller=None):
         self.wall_start = time.perf_counter()
         self.spec, self.settings = spec, settings
         self.plan = plan or load_world(spec.world)
         self.source = self.plan.source(spec.source)
         self.streams = trial_streams(spec.seed, spec.trial)
         self.start = choose_start(self.plan, self.source, spec, self.streams["start"])
-        self.controller = make_controller(spec.controller, dict(spec.params))
+        self.controller = controller or make_controller(spec.controller, dict(spec.params))
         radio = _make_radio(self.plan, self.source, settings) if self.controller.uses_radio else None
         self.task = TaskInfo(step_length=settings.step_length, success_radius=SUCCESS_RADIUS_M,
                              laser_range=settings.lidar.max_range, robot_radius=settings.motion.robot_radius,
@@ -222,6 +228,21 @@ class TrialSession:
         if self.reason is None:
             self.reason = self.loop.drive()
         return None if self.reason is not None else self.loop.observe()
+
+    @property
+    def observation(self):
+        """The latest observation (the one the next decision answers)."""
+        return self.loop.obs
+
+    @property
+    def path_length(self) -> float:
+        """The path the robot has driven so far (m)."""
+        return self.loop.path_length
+
+    @property
+    def initial_distance(self) -> float:
+        """The robot-source distance at the start (m)."""
+        return self.loop.initial_distance
 
     def act(self, decision, decide_seconds: float = 0.0) -> None:
         """Start the step ``decision`` asks for (the observation it answers is the latest)."""
@@ -262,7 +283,7 @@ class _Loop:
     def __init__(self, scene, plan, source, controller, radio, settings, streams, log):
         self.scene, self.plan, self.source = scene, plan, source
         self.controller, self.radio, self.settings = controller, radio, settings
-        self.sensor_rng, self.fault_rng = streams["sensors"], streams["faults"]
+        self.laser_rng, self.radio_rng, self.fault_rng = streams["laser"], streams["radio"], streams["faults"]
         self.log = log
         self.lidar = Lidar(scene, settings.lidar)
         self.driver = StepDriver(settings.motion)
@@ -300,8 +321,9 @@ class _Loop:
     def take_rss(self):
         """Take the antenna's readings here (completed by :meth:`complete_rss`; the model's power
         is evaluated for all the readings of a decision at once)."""
-        taken = self.radio.take(self.scene.antenna_position(), self.sensor_rng)
-        return taken, self.faults.rss_draw(self.radio.cfg.readings_per_position) if self.faults else None
+        taken = self.radio.take(self.scene.antenna_position(), self.radio_rng)
+        n = self.radio.cfg.readings_per_position
+        return taken, self.faults.rss_draw(n, self.radio_rng) if self.faults else None
 
     def complete_rss(self, taken: list) -> np.ndarray:
         """The readings (dBm, (n, readings_per_position)) of :meth:`take_rss`, through the RSS faults."""
@@ -311,7 +333,9 @@ class _Loop:
         return readings
 
     def scan(self, believed, max_range: float | None = None):
-        scan = self.lidar.scan(self.sensor_rng, believed, max_range)
+        """A scan as far as ``max_range`` (m) whose returns within the motion layer's reach do not
+        depend on how far it goes (see :meth:`Lidar.scan`)."""
+        scan = self.lidar.scan(self.laser_rng, believed, max_range, near=OBSTACLE_SCAN_RANGE_M)
         if self.faults:
             scan = self.faults.scan(scan)
         self.points = scan.hit_points()

@@ -52,13 +52,16 @@ class Lidar:
         self._ray_test = scene.client.rayTestBatch
 
     def scan(self, rng: np.random.Generator, believed_pose: tuple[float, float, float] | None = None,
-             max_range: float | None = None) -> LaserScan:
+             max_range: float | None = None, near: float | None = None) -> LaserScan:
         """Cast all beams from the laser link; ranges get N(0, sigma^2) noise from ``rng``.
 
         ``max_range`` (m, at most the configured range) shortens the rays for a caller that
         looks no farther (the motion layer between decisions): a ray's cost grows with its
-        length, and the noise draws are the same, so the returns within that range are those
-        of a full scan."""
+        length, and the noise draws are the same. With ``near`` (m) shorter than the reach, each
+        ray is cast in two legs, to ``near`` and, if it met nothing there, on from ``near`` to
+        the reach: the returns within ``near`` are then those of a scan of reach ``near`` bit for
+        bit, however far the scan goes (one ray cast to another length would differ in the last
+        bits of its hit fraction). Returns beyond ``near`` are those of a full scan."""
         cfg = self.config
         reach = cfg.max_range if max_range is None else min(max_range, cfg.max_range)
         x, y, z = self.scene.link_position(self.scene.laser_link)
@@ -66,18 +69,28 @@ class Lidar:
         c, s = math.cos(yaw), math.sin(yaw)
         dx = c * self._cos - s * self._sin
         dy = s * self._cos + c * self._sin
-        self._ray_from[:] = (x, y, z)
-        self._ray_to[:, 0] = x + reach * dx
-        self._ray_to[:, 1] = y + reach * dy
-        self._ray_to[:, 2] = z
-        results = self._ray_test(self._ray_from, self._ray_to, numThreads=1, collisionFilterMask=LASER_GROUP)
-        body, _, fraction, _, _ = zip(*results)
-        hit = np.array(body) >= 0
-        fraction = np.array(fraction)
-        ranges = np.where(hit, fraction * reach, reach)
+        first = reach if near is None or near >= reach else near
+        hit, ranges = self._cast((x, y, z), dx, dy, 0.0, first)
+        if first < reach and not hit.all():
+            far = ~hit
+            far_hit, far_ranges = self._cast((x, y, z), dx[far], dy[far], first, reach)
+            hit[far], ranges[far] = far_hit, far_ranges
         if cfg.noise_sigma > 0:
             noisy = ranges + rng.normal(0.0, cfg.noise_sigma, cfg.beams)
             ranges = np.where(hit, np.clip(noisy, 0.0, reach), ranges)
         bx, by, byaw = believed_pose if believed_pose is not None else (x, y, yaw)
         return LaserScan(origin=(bx, by, byaw), angles=self._angles, ranges=ranges, hit=hit,
                          max_range=reach, time=self.scene.time)
+
+    def _cast(self, origin, dx: np.ndarray, dy: np.ndarray, start: float, end: float):
+        """Whether each ray from ``start`` to ``end`` (m along (dx, dy) from ``origin``) met a
+        surface, and its range from ``origin`` (m; ``end`` where it met nothing)."""
+        x, y, z = origin
+        n = len(dx)
+        ray_from, ray_to = self._ray_from[:n], self._ray_to[:n]
+        ray_from[:, 0], ray_from[:, 1], ray_from[:, 2] = x + start * dx, y + start * dy, z
+        ray_to[:, 0], ray_to[:, 1], ray_to[:, 2] = x + end * dx, y + end * dy, z
+        results = self._ray_test(ray_from, ray_to, numThreads=1, collisionFilterMask=LASER_GROUP)
+        body, _, fraction, _, _ = zip(*results)
+        hit = np.array(body) >= 0
+        return hit, np.where(hit, start + np.array(fraction) * (end - start), end)

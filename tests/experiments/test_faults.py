@@ -34,14 +34,14 @@ def test_laser_faults_drop_and_shorten_beams_at_their_rates():
 
 def test_rss_faults_drop_and_spike_readings():
     f = active(FaultSpec(rss_dropout=0.5, rss_spike=0.2, rss_spike_db=15.0))
-    draw = f.rss_draw(10000)  # drawn when the readings are taken, applied once they are complete
+    draw = f.rss_draw(10000, np.random.default_rng(3))  # drawn when the readings are taken, applied once they are complete
     out = f.rss_apply(np.full(10000, -60.0), draw)
     assert np.isnan(out).mean() == pytest.approx(0.5, abs=0.03)
     finite = out[np.isfinite(out)]
     assert set(np.unique(finite)) <= {-75.0, -60.0, -45.0}
     assert (finite != -60.0).mean() == pytest.approx(0.2, abs=0.03)
     assert f.counts["rss_dropped"] == np.isnan(out).sum()
-    assert active(FaultSpec(laser_dropout=0.1)).rss_draw(10) is None
+    assert active(FaultSpec(laser_dropout=0.1)).rss_draw(10, np.random.default_rng(3)) is None
 
 
 def test_wheel_slip_lowers_the_left_wheel_friction():

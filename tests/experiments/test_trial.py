@@ -70,3 +70,29 @@ def test_a_session_cannot_be_judged_before_it_ends():
         assert session.observe() is not None
         with pytest.raises(RuntimeError):
             session.result()
+
+
+def test_a_radio_that_reads_and_a_longer_decision_scan_shift_nothing_the_robot_does():
+    """The oracle reads no RSS and casts its decision scans only as far as the motion layer looks;
+    the same oracle made to read RSS and scan to the full range drives the same trajectory bit for
+    bit (each sensor draws from its own stream, and near returns do not depend on the reach)."""
+    from ffs_bullet.controllers.oracle import OracleController
+
+    class ReadingOracle(OracleController):
+        uses_radio = True
+        reads_scan = True
+
+    spec = TrialSpec(world="office", source="A", controller="oracle", seed=2, trial=0)
+    expected, ticks = run_logged(spec)
+    log = TrajectoryLog()
+    with TrialSession(spec, log=log, controller=ReadingOracle()) as session:
+        assert session.controller.scan_reach() == 10.0
+        obs = session.observe()
+        assert obs.rss.size and obs.scan.max_range == 10.0
+        while obs is not None:
+            session.act(session.controller.decide(obs))
+            obs = session.observe()
+        result = session.result()
+    assert result.path_length_m == expected.path_length_m and result.final_pose == expected.final_pose
+    for k in ("t", "x", "y", "yaw", "v", "omega", "decision_heading", "decision_step"):
+        assert np.array_equal(log.arrays()[k], ticks[k]), k

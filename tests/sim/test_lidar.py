@@ -89,3 +89,19 @@ def test_the_laser_sees_walls_and_added_obstacles_but_not_the_floor_or_the_robot
         assert all(hit[0] == -1 for hit in own)
         unfiltered = c.rayTestBatch([[x, y, z]], [[x, y, -0.5]])
         assert unfiltered[0][0] in (scene.robot_id, scene.floor_id)
+
+
+def test_a_scan_in_two_legs_keeps_the_near_returns_of_a_short_scan_bit_for_bit(steinman6):
+    start = steinman6.reachable().representative_point()
+    with Scene(steinman6, (start.x, start.y, 0.4)) as scene:
+        lidar = Lidar(scene)
+        short = lidar.scan(np.random.default_rng(5), max_range=2.5)
+        legs = lidar.scan(np.random.default_rng(5), near=2.5)
+        full = lidar.scan(np.random.default_rng(5))
+    assert legs.max_range == 10.0 and legs.hit.sum() > short.hit.sum() > 0
+    inner = short.hit & (short.ranges < 2.45)  # clear of the short scan's clip at its reach
+    assert np.array_equal(legs.ranges[inner], short.ranges[inner])  # exactly, not within a tolerance
+    assert np.array_equal(legs.hit, full.hit)
+    assert np.allclose(legs.ranges, full.ranges, rtol=0.0, atol=1e-9)
+    far = legs.hit & ~short.hit
+    assert far.any() and (legs.ranges[far] > 2.4).all()
