@@ -14,5 +14,6 @@ class InputError(ValueError):
         parts = [p for p in (source, key) if p]
         text = ": ".join(parts + [message])
         super().__init__(" ".join(text.split()))
+        self.message = message
         self.source = source
         self.key = key

@@ -250,6 +250,13 @@ class TrialSession:
             raise RuntimeError("the trial has ended")
         self.reason = self.loop.act(decision, decide_seconds)
 
+    def final_observation(self):
+        """What the robot senses where the trial ended (an environment's last observation; the
+        result is fixed by then, so these draws change nothing of it)."""
+        if self.reason is None:
+            raise RuntimeError("the trial has not ended")
+        return self.loop.observe()
+
     def result(self) -> TrialResult:
         """The trial's result once it has ended (the controller's diagnosis included)."""
         if self.reason is None:
