@@ -16,8 +16,23 @@ def add_arguments(p) -> None:
     p.add_argument("--sources", default="A,B,C", help="sources whose trials are timed (default A,B,C)")
     p.add_argument("--seeds", type=int, default=2, help="seeded trials per source (default 2)")
     p.add_argument("--workers", type=int, default=2, help="worker processes for the throughput figure (default 2)")
+    p.add_argument("--env-steps", type=int, default=200,
+                   help="environment steps timed for the Gymnasium figures, with 1 and 2 workers (default 200; "
+                        "0 skips them; skipped without Gymnasium)")
     p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     add_trial_options(p)
+
+
+def env_steps_per_second(world: str, steps: int) -> dict:
+    """``env_steps_per_s_1`` / ``_2``: Gymnasium environment steps per second with 1 and 2 worker
+    processes; nothing when ``steps`` is 0 or Gymnasium is not installed."""
+    if steps <= 0:
+        return {}
+    try:
+        from ..envs.bench import env_steps_per_second as measure
+    except ModuleNotFoundError:
+        return {}
+    return {f"env_steps_per_s_{n}": measure(world, n, steps) for n in (1, 2)}
 
 
 def run(args) -> int:
@@ -38,6 +53,7 @@ def run(args) -> int:
     with tempfile.TemporaryDirectory() as folder:
         figures["trials_per_min"] = batch_throughput(args.world, "ffs", sources, max(2, args.workers), args.workers,
                                                      settings, folder)
+    figures.update(env_steps_per_second(args.world, args.env_steps))
     figures["peak_rss_mb"] = peak_rss_mb()
     for key, value in figures.items():
         print(f"{key:>24}: {value:.3f}" if isinstance(value, float) else f"{key:>24}: {value}")

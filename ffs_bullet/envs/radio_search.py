@@ -106,16 +106,15 @@ class RadioSearchEnv(gym.Env):
 
     # -- episodes ---------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
         opts = _check_options(options)
-        if seed is not None:
-            self._seed, self._trial = _check_seed(seed), 0
-        elif self._seed is None:
-            self._seed, self._trial = int(self.np_random.integers(2**63 - 1)), 0
-        else:
-            self._trial += 1
-        world, source = self.tasks.draw(self._seed, self._trial, opts.get("world"), opts.get("source"))
-        spec = TrialSpec(world=world, source=source, controller=Agent.name, seed=self._seed, trial=self._trial,
+        seed = None if seed is None else _check_seed(seed)
+        super().reset(seed=seed)
+        trial = 0
+        if seed is None:
+            seed = int(self.np_random.integers(2**63 - 1)) if self._seed is None else self._seed
+            trial = 0 if self._seed is None else self._trial + 1
+        world, source = self.tasks.draw(seed, trial, opts.get("world"), opts.get("source"))
+        spec = TrialSpec(world=world, source=source, controller=Agent.name, seed=seed, trial=trial,
                          start=opts.get("start"))
         self._close_session()
         self.log = TrajectoryLog()
@@ -132,6 +131,7 @@ class RadioSearchEnv(gym.Env):
             self._close_session()
             raise InputError(f"the trial ends before its first decision ({reason}): expected a start farther than "
                              f"{SUCCESS_RADIUS_M} m from the source", key="options['start']")
+        self._seed, self._trial = seed, trial
         self._ended = self._agent_ended = False
         self._keeper = self._make_keeper() if "ffs_layers" in self.maps else None
         self._view = None
@@ -178,18 +178,19 @@ class RadioSearchEnv(gym.Env):
         self._agent_ended = True
 
     def check_action(self, action) -> tuple[float, float]:
-        """(heading rad, step length m) of a valid action; InputError naming the bad part."""
+        """(heading rad, step length m) of a valid action (a value off a bound by no more than
+        rounding is taken as the bound); InputError naming the bad part."""
         try:
             a = np.asarray(action, dtype=np.float64)
         except (TypeError, ValueError):
             raise InputError(f"expected two numbers [heading, step_length], got {action!r}", key="action") from None
         if a.shape != (2,):
             raise InputError(f"expected two numbers [heading, step_length], got shape {a.shape}", key="action")
-        heading, length = float(a[0]), float(a[1])
-        if not -math.pi <= heading <= math.pi:
-            raise InputError(f"expected a world-frame heading in [-pi, pi] rad, got {heading}", key="action[0] (heading)")
-        if not 0.0 <= length <= self.max_step_length:
-            raise InputError(f"expected a step length in [0, {self.max_step_length:g}] m, got {length}",
+        heading, length = _within(a[0], -math.pi, math.pi), _within(a[1], 0.0, self.max_step_length)
+        if heading is None:
+            raise InputError(f"expected a world-frame heading in [-pi, pi] rad, got {a[0]}", key="action[0] (heading)")
+        if length is None:
+            raise InputError(f"expected a step length in [0, {self.max_step_length:g}] m, got {a[1]}",
                              key="action[1] (step_length)")
         return heading, length
 
@@ -247,6 +248,16 @@ class RadioSearchEnv(gym.Env):
         self._close_session()
         self._view = None
         super().close()
+
+
+def _within(value, low: float, high: float) -> float | None:
+    """``value`` if it lies in [low, high], the bound if it lies outside by no more than float32
+    rounding or a rescaling wrapper's (1e-6 of the range), else None (NaN included)."""
+    value = float(value)
+    slack = 1e-6 * (high - low)
+    if not low - slack <= value <= high + slack:
+        return None
+    return min(max(value, low), high)
 
 
 def _check_seed(seed) -> int:

@@ -128,6 +128,7 @@ def test_the_observation_is_what_the_robot_sensed():
     ([0.0, -0.1], r"action\[1\] \(step_length\)"),
     ([0.0, math.inf], r"action\[1\] \(step_length\)"),
     ([0.0, 2.0], r"action\[1\] \(step_length\): expected a step length in \[0, 0.976\] m"),
+    ([0.0, 0.976 + 1e-4], r"action\[1\] \(step_length\)"),
     ([0.0], r"action: expected two numbers"),
     ("left", r"action: expected two numbers"),
 ])
@@ -173,6 +174,16 @@ def test_bad_keywords_are_refused_when_the_environment_is_made(kwargs, field):
     if "render_mode" not in kwargs:  # make() handles render modes itself
         with pytest.raises(InputError, match=field):
             gym.make(ENV_ID, **{"world": "corridor", **kwargs})
+
+
+def test_actions_off_a_bound_by_a_rescaling_wrappers_rounding_are_taken_as_the_bound():
+    env = RadioSearchEnv(world="corridor", source="A")
+    assert env.check_action([math.pi + 1e-12, 0.976 + 1e-12]) == (math.pi, 0.976)  # 1e-4 beyond is refused
+    assert env.check_action(np.float32([-math.pi, 0.5]))[0] == -math.pi
+    scaled = gym.wrappers.RescaleAction(env, -1.0, 1.0)
+    scaled.reset(seed=0)
+    scaled.step(np.float32([1.0, 1.0]))  # rescales to 0.9760000000000001 m
+    env.close()
 
 
 def test_an_ended_episode_needs_a_reset_and_the_agent_may_end_one_itself():
