@@ -50,12 +50,13 @@ def train(args, settings):
 
     venv = VecNormalize(make_vec_env(make, n_envs=args.envs, seed=args.seed, vec_env_cls=SubprocVecEnv),
                         norm_obs=True, norm_reward=False)
-    model = PPO("MultiInputPolicy", venv, n_steps=max(64, 512 // args.envs), batch_size=128, seed=args.seed,
-                verbose=0, device="cpu")
+    n_steps = max(64, 512 // args.envs)
+    model = PPO("MultiInputPolicy", venv, n_steps=n_steps, batch_size=128, seed=args.seed, verbose=0, device="cpu")
+    rollout = n_steps * args.envs  # PPO learns in whole rollouts: the budget rounds up to one
 
     class Progress(BaseCallback):
         def _on_training_start(self):
-            self.bar = tqdm(total=args.steps, desc="PPO steps", unit="step")
+            self.bar = tqdm(total=-(-args.steps // rollout) * rollout, desc="PPO steps", unit="step")
 
         def _on_step(self):
             self.bar.update(self.training_env.num_envs)
@@ -71,7 +72,7 @@ def train(args, settings):
     model.save(out / "model.zip")
     venv.save(str(out / "vecnormalize.pkl"))
     venv.close()
-    return model, str(out / "vecnormalize.pkl"), seconds
+    return model, str(out / "vecnormalize.pkl"), seconds, int(model.num_timesteps)
 
 
 def evaluate(args, settings, model, norm_path) -> list[dict]:
@@ -169,19 +170,19 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     try:
         settings = make_settings(args.travel_factor)
-        model, norm_path, seconds = train(args, settings)
+        model, norm_path, seconds, trained = train(args, settings)
         rows = evaluate(args, settings, model, norm_path)
     except InputError as exc:
         print(f"train_ppo: error: {exc}", file=sys.stderr)
         return 2
     (out / "eval.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
-    summary = {"world": args.world, "source": args.source, "steps": args.steps, "envs": args.envs,
+    summary = {"world": args.world, "source": args.source, "steps": trained, "envs": args.envs,
                "training_s": seconds, "travel_factor": args.travel_factor, "held_out_seeds":
                [HELD_OUT_SEED, HELD_OUT_SEED + args.held_out - 1], "policies": summarise(rows)}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    figure(rows, out / "eval.png", f"{args.world} source {args.source}: PPO after {args.steps} steps, FFS, random; "
+    figure(rows, out / "eval.png", f"{args.world} source {args.source}: PPO after {trained} steps, FFS, random; "
                                    f"{args.held_out} held-out starts")
-    print(f"PPO trained for {args.steps} steps in {seconds:.0f} s; held-out starts: {args.held_out}")
+    print(f"PPO trained for {trained} steps in {seconds:.0f} s; held-out starts: {args.held_out}")
     print(f"{'policy':>8} {'success':>8} {'median CI':>10} {'CI in [1,5]':>12}  reasons")
     for name, s in summary["policies"].items():
         print(f"{name:>8} {s['success_rate']:>8.0%} {s['cost_indicator_median']:>10.2f} {s['share_1_5']:>12.0%}  "
