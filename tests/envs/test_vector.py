@@ -27,3 +27,12 @@ def test_async_environments_run_in_processes_and_each_equals_its_own_single_envi
             o, r, *_ = single.step(actions[i])
             assert r == vec_reward[i] and np.array_equal(o["laser"], vec_obs["laser"][i])
         single.close()
+
+
+def test_the_bench_measures_environment_steps_per_second_and_can_skip_them():
+    from ffs_bullet.cli.bench import env_steps_per_second
+    from ffs_bullet.envs.bench import env_steps_per_second as measure
+
+    rate = measure("corridor", 2, 4)
+    assert np.isfinite(rate) and rate > 0
+    assert env_steps_per_second("corridor", 0) == {}
