@@ -37,7 +37,7 @@ from ..experiments.trial import TrialSession, TrialSettings, TrialSpec
 from ..observation import Decision
 from ..world import SUCCESS_RADIUS_M
 from . import spaces as sp
-from .layers import ffs_layers, occupancy
+from . import layers
 from .tasks import TaskPool
 
 #: Reasons a trial ends on a budget (truncated); any other end but success is the agent's own.
@@ -199,10 +199,10 @@ class RadioSearchEnv(gym.Env):
         out = sp.observation_dict(obs, driven, self.trail_rows)
         if self._keeper is not None:
             self._keeper.decide(obs)
-            out["ffs_layers"] = ffs_layers(self._keeper.snapshot(), obs.pose[:2], self.map_pixels,
+            out["ffs_layers"] = layers.ffs_layers(self._keeper.snapshot(), obs.pose[:2], self.map_pixels,
                                            self.map_resolution, self._keeper.params.cell_size)
         if "occupancy" in self.maps:
-            out["occupancy"] = occupancy(obs.scan, self.map_pixels, self.map_resolution)
+            out["occupancy"] = layers.occupancy(obs.scan, self.map_pixels, self.map_resolution)
         self._observed_at = time.perf_counter()
         return out
 

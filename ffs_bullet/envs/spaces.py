@@ -33,6 +33,8 @@ import math
 import numpy as np
 from gymnasium import spaces
 
+from ..radio import RadioConfig
+
 FFS_LAYERS = ("detected", "candidate", "discarded", "lines", "compensation")
 OCCUPANCY_LAYERS = ("free", "hit")
 
@@ -51,7 +53,7 @@ def observation_space(settings, maps: dict[str, int]) -> spaces.Dict:
     """The observation space for trial ``settings``; ``maps`` names the optional images and their
     side in pixels (``{"ffs_layers": 64}``)."""
     beams, reach = settings.lidar.beams, settings.lidar.max_range
-    n = settings.radio.readings_per_position if settings.radio is not None else _default_readings()
+    n = (settings.radio or RadioConfig()).readings_per_position
     rows = trail_rows(settings)
     inf = np.float32(np.inf)
     trail_low = np.tile(np.array([-inf, -inf, -inf, 0], np.float32), (rows, 1))
@@ -70,12 +72,6 @@ def observation_space(settings, maps: dict[str, int]) -> spaces.Dict:
     for name, pixels in maps.items():
         space[name] = spaces.Box(0, 255, (channels[name], pixels, pixels), np.uint8)
     return spaces.Dict(space)
-
-
-def _default_readings() -> int:
-    from ..radio import RadioConfig
-
-    return RadioConfig().readings_per_position
 
 
 def readings_summary(readings: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -8,12 +8,13 @@ decisions the laser scans at ``laser_hz`` for obstacle avoidance. Rays are cast 
 their readers look: the motion layer (``OBSTACLE_SCAN_RANGE_M``) and, at decisions, the
 controller (``Controller.scan_reach``: the full laser range for FFS, none for the RSS-only
 searchers and the oracle); the returns within that distance are those of a full-range scan, and
-the returns the motion layer reads are the same bit for bit however far a scan goes (a longer
-ray is cast in two legs, see :meth:`Lidar.scan`). The motion layer steers by the believed pose
-but measures the length it has driven by wheel odometry (taken as the simulator's motion: pose
-faults corrupt the pose estimate, not the odometry). The trial ends with ``reason`` =
-``success`` (robot-source distance < 0.6096 m), ``travel_budget``, ``time_budget``,
-``decision_budget``, ``stuck`` (``stuck_time`` s within ``stuck_radius`` of one spot) or a reason the controller gives (e.g. FFS's ``looping``). A failed trial whose controller
+those the motion layer reads are the same bit for bit however far a scan goes (longer rays are
+cast in two legs, see :meth:`Lidar.scan`). The motion layer steers by the believed pose but measures the length it
+has driven by wheel odometry (taken as the simulator's motion: pose faults corrupt the pose
+estimate, not the odometry). The trial ends with
+``reason`` = ``success`` (robot-source distance < 0.6096 m), ``travel_budget``,
+``time_budget``, ``decision_budget``, ``stuck`` (``stuck_time`` s within ``stuck_radius`` of one
+spot) or a reason the controller gives (e.g. FFS's ``looping``). A failed trial whose controller
 had discarded the true source (FFS) ends with ``source_discarded``; ``info["failure"]`` keeps the
 reason it would have had.
 

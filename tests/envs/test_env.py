@@ -199,7 +199,8 @@ def test_an_ended_episode_needs_a_reset_and_the_agent_may_end_one_itself():
     result = info["result"]
     assert term and not trunc and result["reason"] == "gave_up" and result["steps"] == 2
     assert result["info"]["why"] == "test" and not result["success"]
-    assert obs["driven"][0] == 0.0 and reward == pytest.approx(-result["final_distance_m"] / result["initial_distance_m"])
+    assert obs["driven"][0] == 0.0
+    assert reward == pytest.approx(-result["final_distance_m"] / result["initial_distance_m"])
     with pytest.raises(RuntimeError, match="call reset"):
         env.step(np.array([0.0, 0.3]))
     env.close()
