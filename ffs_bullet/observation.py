@@ -11,6 +11,29 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
+def mean_dbm(readings) -> float:
+    """The mean (dBm) of the finite ``readings`` (dBm) taken as powers: 10 log10 of their mean in
+    mW, NaN when none is finite (every reading dropped out). Paper eq. (4) averages "power
+    values"; every searcher, and the trajectory recorder, averages readings by this one rule, the
+    readings at one position as well as those of the places around it."""
+    r = np.asarray(readings, dtype=float).ravel()
+    r = r[np.isfinite(r)]
+    if not r.size:
+        return math.nan
+    top = float(r.max())
+    return top + 10.0 * math.log10(float(np.mean(10.0 ** ((r - top) / 10.0))))
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """Transmitter calibration for the free-space law P(d) = P0 (d0 / d)^2 (paper eq. 1):
+    ``p0_dbm`` is the received power (dBm) at ``d0`` (m). The radio sensor provides it; a
+    searcher receives it with its task, like a robot told the transmitter's rating."""
+
+    p0_dbm: float
+    d0: float = 1.0
+
+
 @dataclass(frozen=True)
 class LaserScan:
     """One 2D laser scan taken at ``origin`` (x, y, yaw as the robot believes it).

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+from statistics import NormalDist
+
 
 def box_world(width: float = 8.0, height: float = 2.0, **extra) -> dict:
     """A closed rectangular room as a world document (for tests that mutate one)."""
@@ -9,3 +12,10 @@ def box_world(width: float = 8.0, height: float = 2.0, **extra) -> dict:
            "sources": [{"name": "A", "position": [width / 2, height / 2]}]}
     doc.update(extra)
     return doc
+
+
+def truncated_variance(sigma: float, bound: float = math.pi) -> float:
+    """Variance (rad^2) of N(0, sigma^2) truncated to [-bound, bound], in closed form."""
+    a = bound / sigma
+    n = NormalDist()
+    return sigma**2 * (1 - 2 * a * n.pdf(a) / (n.cdf(a) - n.cdf(-a)))

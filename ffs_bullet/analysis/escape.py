@@ -26,12 +26,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..vectors import unit
 from .crw import SIGMA, msd, rotate, sample_turning
 
 #: Entropy of the fixed random streams behind the analytic model (independent of --seed).
 ANALYTIC_SEED = 2013
 #: Turning-angle sequences used to evaluate the transition probabilities.
 SEQUENCES = 1 << 17
+#: Step bound of the walks inside one basin (each ends with probability 1 long before).
+MAX_STEPS = 20000
 
 
 @dataclass(frozen=True)
@@ -80,26 +83,62 @@ class EscapeChain:
 
 
 def escape_chain(m: int, sigma: float = SIGMA, sequences: int = SEQUENCES) -> EscapeChain:
-    """Evaluate the chain's transition probabilities for a basin of side ``m`` steps."""
+    """Evaluate the chain's transition probabilities for a basin of side ``m`` steps: walks from
+    x_0 with an isotropic heading, ended at their first turn back to the centre (q_i)."""
     rng = np.random.default_rng(np.random.SeedSequence([ANALYTIC_SEED, int(m)]))
     angle = rng.uniform(0.0, 2 * math.pi, sequences)
     heading = np.stack([np.cos(angle), np.sin(angle)], axis=1)
     pos = rng.uniform(0.0, 1.0, sequences)[:, None] * heading
-    visits, backs, exits = [], [], []
-    while len(pos):
-        visits.append(len(pos))
-        if len(visits) > 1:
-            back = np.einsum("ij,ij->i", pos, heading) < 0
-            backs.append(int(back.sum()))
-            pos, heading = pos[~back], heading[~back]
-        else:
-            backs.append(0)
-        heading = rotate(heading, sample_turning(rng, len(pos), sigma))
-        pos = pos + heading
-        out = (np.abs(pos) > m / 2).any(axis=1)
-        exits.append(int(out.sum()))
-        pos, heading = pos[~out], heading[~out]
-    visits = np.array(visits, dtype=float)
-    s = np.array(exits) / visits
-    q = np.array(backs) / visits
+    walks = escape_walks(m, pos, heading, rng, sigma, returns_end=True)
+    s = walks.exits / walks.visits
+    q = walks.returns / walks.visits
     return EscapeChain(m=int(m), sigma=float(sigma), p=1.0 - s - q, q=q, s=s)
+
+
+@dataclass(frozen=True)
+class EscapeWalks:
+    """What :func:`escape_walks` saw, per step: walks still inside the basin (``visits``), those
+    whose heading pointed back to the centre (``returns``) and those that left (``exits``); and
+    per walk where it left and heading which way (m, its start where it never left)."""
+
+    visits: np.ndarray
+    returns: np.ndarray
+    exits: np.ndarray
+    exit_pos: np.ndarray
+    exit_heading: np.ndarray
+
+
+def escape_walks(m: float, pos: np.ndarray, heading: np.ndarray, rng: np.random.Generator, sigma: float,
+                 returns_end: bool, max_steps: int = MAX_STEPS) -> EscapeWalks:
+    """Walk Algorithm 1 inside the m x m basin centred at the origin (steps) from ``pos`` (n, 2)
+    with unit ``heading`` (n, 2) until every walk has left it (or ``max_steps``).
+
+    Each step, a walk whose heading agrees with the gradient (toward the centre: a positive inner
+    product) ascends it, one step toward the centre, or ends there when ``returns_end`` (the
+    chain's return to x_0); every other walk turns its heading by an angle of eq. 19 and steps.
+    A step that lands outside the square is an escape."""
+    pos, heading = pos.astype(float).copy(), heading.astype(float).copy()
+    exit_pos, exit_heading = pos.copy(), heading.copy()
+    visits, returns, exits = [], [], []
+    live = np.arange(len(pos))
+    for _ in range(max_steps):
+        if not len(live):
+            break
+        visits.append(len(live))
+        toward = unit(-pos[live])
+        back = np.einsum("ij,ij->i", toward, heading[live]) > 0
+        returns.append(int(back.sum()))
+        if returns_end:
+            live = live[~back]
+            new = rotate(heading[live], sample_turning(rng, len(live), sigma))
+        else:
+            new = toward
+            new[~back] = rotate(heading[live[~back]], sample_turning(rng, int((~back).sum()), sigma))
+        heading[live] = new
+        pos[live] += new
+        out = (np.abs(pos[live]) > m / 2).any(axis=1)
+        exits.append(int(out.sum()))
+        exit_pos[live[out]], exit_heading[live[out]] = pos[live[out]], heading[live[out]]
+        live = live[~out]
+    return EscapeWalks(visits=np.array(visits, dtype=float), returns=np.array(returns, dtype=float),
+                       exits=np.array(exits, dtype=float), exit_pos=exit_pos, exit_heading=exit_heading)

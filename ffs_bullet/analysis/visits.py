@@ -26,7 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .crw import rotate, sample_turning
-from .escape import ANALYTIC_SEED
+from ..vectors import unit
+from .escape import ANALYTIC_SEED, MAX_STEPS, escape_walks
 from .fields import FieldConfig, admissible_cells
 from .meeting import S0_COEFFICIENT, rays
 
@@ -36,8 +37,6 @@ SAMPLES = 1024
 RAYS, REPLICAS = 64, 8
 #: Cells evaluated together (bounds the memory of the vectorised walks).
 CELLS_PER_BATCH = 128
-#: Step bound of the walks inside one basin (each ends with probability 1 long before).
-MAX_STEPS = 20000
 #: Neighbour offsets in side order +x, -x, +y, -y.
 SIDES = np.array([[1, 0], [-1, 0], [0, 1], [0, -1]])
 
@@ -107,25 +106,10 @@ def arrival_escapes(m: float, centres: np.ndarray, rng, sigma: float) -> tuple[n
     global maximum and follows Algorithm 1 inside the basin until a step leaves it.
     """
     n = len(centres)
-    toward = -centres / np.linalg.norm(centres, axis=1)[:, None]
-    heading = np.repeat(toward, SAMPLES, axis=0)
+    heading = np.repeat(unit(-centres), SAMPLES, axis=0)
     pos = rng.uniform(0.0, 1.0, n * SAMPLES)[:, None] * heading
-    exit_pos, exit_heading = pos.copy(), heading.copy()
-    live = np.arange(n * SAMPLES)
-    for _ in range(MAX_STEPS):
-        if not len(live):
-            break
-        norm = np.linalg.norm(pos[live], axis=1)
-        grad = -pos[live] / np.where(norm > 0, norm, 1.0)[:, None]
-        follow = np.einsum("ij,ij->i", grad, heading[live]) > 0
-        new = grad
-        new[~follow] = rotate(heading[live[~follow]], sample_turning(rng, int((~follow).sum()), sigma))
-        heading[live] = new
-        pos[live] += new
-        out = (np.abs(pos[live]) > m / 2).any(axis=1)
-        exit_pos[live[out]], exit_heading[live[out]] = pos[live[out]], heading[live[out]]
-        live = live[~out]
-    return exit_pos.reshape(n, SAMPLES, 2), exit_heading.reshape(n, SAMPLES, 2)
+    walks = escape_walks(m, pos, heading, rng, sigma, returns_end=False)
+    return walks.exit_pos.reshape(n, SAMPLES, 2), walks.exit_heading.reshape(n, SAMPLES, 2)
 
 
 def reentry(m: float, centres: np.ndarray, offsets: np.ndarray, headings: np.ndarray, rng, sigma: float,

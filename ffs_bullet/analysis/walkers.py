@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..vectors import unit
 from .crw import SIGMA, rotate, sample_turning
 from .fields import FieldConfig, locate, occupancy, place_basins, sample_start
 
@@ -61,11 +62,6 @@ class TurnStream:
         return out
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    norm = np.linalg.norm(v, axis=1)
-    return v / np.where(norm > 0, norm, 1.0)[:, None]
-
-
 def gacrw(cfg: FieldConfig, grid: np.ndarray, starts: np.ndarray, turns: TurnStream, max_steps: int) -> Outcome:
     """Run GACRW for every trial (rows of ``grid`` / ``starts``) until success or ``max_steps``.
 
@@ -88,7 +84,7 @@ def gacrw(cfg: FieldConfig, grid: np.ndarray, starts: np.ndarray, turns: TurnStr
         peaked[live[moved]] = False
         last[live] = cell
         ahead = target - pos[live]
-        grad = _unit(ahead)
+        grad = unit(ahead)
         follow = np.einsum("ij,ij->i", grad, heading[live]) > 0
         if step == 0:
             follow[:] = True
@@ -122,7 +118,7 @@ def ffs(cfg: FieldConfig, grid: np.ndarray, starts: np.ndarray, max_steps: int) 
         flat_pull[live[peak], cell[peak]] = False
         discarded[live[peak]] += 1
         target[peak] = 0.0
-        pos[live] += _unit(target - pos[live])
+        pos[live] += unit(target - pos[live])
         steps[live] += 1
         live = live[np.linalg.norm(pos[live], axis=1) > 1.0]
     success = np.linalg.norm(pos, axis=1) <= 1.0

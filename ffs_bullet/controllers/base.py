@@ -8,17 +8,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..observation import Decision, Observation
+from ..observation import Calibration, Decision, Observation
 from .params import build
-
-
-@dataclass(frozen=True)
-class Calibration:
-    """Transmitter calibration for the free-space law P(d) = P0 (d0 / d)^2 (paper eq. 1):
-    ``p0_dbm`` is the received power (dBm) at ``d0`` (m)."""
-
-    p0_dbm: float
-    d0: float = 1.0
 
 
 @dataclass(frozen=True)

@@ -20,8 +20,8 @@ import numpy as np
 
 from ..observation import Decision, Observation
 from .base import Controller
-from .gacrw import motion_direction
 from .memory import RssMemory
+from .motion_history import motion_direction
 from .params import param
 
 
@@ -48,8 +48,8 @@ class ChemotaxisController(Controller):
         here = obs.position
         heading = obs.pose[2] if self.heading is None else self.heading
         step = motion_direction(self.last_position, here, heading)
-        reading = self.memory.observe(obs)
-        g = self.memory.gradient(self.params.eta2) if reading is not None else np.zeros(2)
+        self.memory.observe(obs)
+        g = self.memory.gradient(self.params.eta2)
         rate = float(g[0] * math.cos(step) + g[1] * math.sin(step))
         p = self.params.tumble_rising if rate > 0 else self.params.tumble_falling
         mode = "run"

@@ -49,8 +49,8 @@ class GradientAscentController(Controller):
     def decide(self, obs: Observation) -> Decision:
         here = obs.position
         self.recent.append(here)
-        reading = self.memory.observe(obs)
-        g = self.memory.gradient(self.params.eta2) if reading is not None else np.zeros(2)
+        self.memory.observe(obs)
+        g = self.memory.gradient(self.params.eta2)
         info = {"gradient": [float(g[0]), float(g[1])]}
         if self._converged():
             return Decision(heading=obs.pose[2], step_length=0.0, mode="converged", info=info, done=True,

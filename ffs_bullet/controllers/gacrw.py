@@ -9,44 +9,24 @@ and steps (the correlated random walk). A position whose readings all dropped ou
 gradient, so it takes the random turn. GACRW uses neither the map nor the laser.
 
 sigma = pi/2: the paper's extracted text prints it as "2 .pi", which is how the extraction
-renders the fraction pi/2 (see docs/study.md).
+renders the fraction pi/2 (see docs/study.md). The turn is drawn by the sampler of the turning
+law that the gradient-field analysis uses (:func:`ffs_bullet.analysis.crw.sample_turning`).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from statistics import NormalDist
 
 import numpy as np
 
+from ..analysis.crw import sample_turning
 from ..motion.kinematics import wrap_angle
 from ..observation import Decision, Observation
 from .base import Controller
 from .memory import RssMemory
+from .motion_history import motion_direction
 from .params import param
-
-#: Displacement (m) below which a step counts as no motion.
-MIN_MOTION = 0.02
-
-
-def truncated_normal(rng: np.random.Generator, sigma: float, bound: float = math.pi) -> float:
-    """One draw (rad) of N(0, sigma^2) truncated to [-bound, bound] (eq. 19), by inverting the
-    normal CDF at a uniform draw: exact, one random number, no rejection loop."""
-    dist = NormalDist(0.0, sigma)
-    lo, hi = dist.cdf(-bound), dist.cdf(bound)
-    return dist.inv_cdf(lo + (hi - lo) * rng.random())
-
-
-def motion_direction(previous: np.ndarray | None, here: np.ndarray, fallback: float) -> float:
-    """Direction (rad) of the displacement from ``previous`` to ``here`` (m), or ``fallback``
-    (rad) when there is no previous position or the robot moved less than :data:`MIN_MOTION`."""
-    if previous is not None:
-        d = here - previous
-        if math.hypot(d[0], d[1]) > MIN_MOTION:
-            return math.atan2(d[1], d[0])
-    return fallback
-
 
 @dataclass(frozen=True)
 class GACRWParams:
@@ -69,12 +49,12 @@ class GACRWController(Controller):
     def decide(self, obs: Observation) -> Decision:
         here = obs.position
         motion = motion_direction(self.last_position, here, obs.pose[2] if self.heading is None else self.heading)
-        reading = self.memory.observe(obs)
-        g = self.memory.gradient(self.params.eta2) if reading is not None else np.zeros(2)
+        self.memory.observe(obs)
+        g = self.memory.gradient(self.params.eta2)
         if g[0] * math.cos(motion) + g[1] * math.sin(motion) > 0:
             heading, mode = math.atan2(g[1], g[0]), "gradient"
         else:
-            heading, mode = wrap_angle(motion + truncated_normal(self.rng, self.params.sigma)), "random-turn"
+            heading, mode = wrap_angle(motion + float(sample_turning(self.rng, 1, self.params.sigma)[0])), "random-turn"
         self.last_position, self.heading = here, heading
         return Decision(heading=heading, step_length=self.task.step_length, mode=mode,
                         info={"gradient": [float(g[0]), float(g[1])]})

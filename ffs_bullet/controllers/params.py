@@ -30,6 +30,23 @@ def spec(cls) -> dict[str, dict]:
     return {f.name: {**f.metadata, "default": f.default} for f in dataclasses.fields(cls)}
 
 
+def with_defaults(cls, name: str, defaults: Mapping[str, Any]):
+    """A frozen params dataclass ``name`` with the fields of ``cls`` (ranges, help, order) and
+    ``defaults`` for some of them: a named parameter set that validates like ``cls``. Bind it to
+    ``name`` in the module of ``cls``, where pickle looks for it."""
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(defaults) - set(fields))
+    if unknown:
+        raise ValueError(f"{name}: no parameters {', '.join(unknown)} in {cls.__name__}")
+    made = dataclasses.make_dataclass(
+        name, [(f.name, f.type, dataclasses.field(default=defaults.get(f.name, f.default), metadata=f.metadata))
+               for f in fields.values()], frozen=True)
+    made.__module__ = cls.__module__
+    validate(made())
+    made.__doc__ = f"{cls.__name__} with other defaults: " + ", ".join(f"{k} = {v}" for k, v in defaults.items())
+    return made
+
+
 def validate(params) -> None:
     """Check every field of a params instance against its declared range; raise InputError."""
     for f in dataclasses.fields(params):

@@ -13,6 +13,7 @@ from .params import build
 #: Name -> "module:Class" below this package.
 CONTROLLERS = {
     "ffs": "ffs.controller:FFSController",
+    "ffs-paper": "ffs.controller:FFSPaperController",
     "gacrw": "gacrw:GACRWController",
     "tgs": "tgs:TGSController",
     "chemotaxis": "chemotaxis:ChemotaxisController",

@@ -28,15 +28,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..motion.driver import lane_clearance
 from ..motion.kinematics import wrap_angle
-from ..observation import Decision, Observation
+from ..motion.lanes import SIDE_MARGIN_M, lane_clearance
+from ..observation import Decision, Observation, mean_dbm
 from .base import Controller
 from .memory import RssMemory
 from .params import param
 
-#: Lateral room (m) the open-lane test adds to the robot radius, as the motion layer does.
-SIDE_MARGIN = 0.03
 #: Shortest backtracking step (m), so that a place just across a boundary is still reached.
 MIN_BACKTRACK = 0.05
 
@@ -56,18 +54,21 @@ class TGSParams:
 
 @dataclass
 class Place:
-    """A visited place: first position (m), readings' sum and count (dBm), the place it was
-    entered from, and the unvisited places its ways out led to when last seen."""
+    """A visited place: first position (m), the mean readings of its visits (dBm), the place it
+    was entered from, and the unvisited places its ways out led to when last seen."""
 
     position: np.ndarray
     parent: Cell | None
-    rss_sum: float = 0.0
-    rss_n: int = 0
+    visit_readings: list = field(default_factory=list)
     exits: set = field(default_factory=set)
+    #: The mean RSS of the place (dBm), averaged as powers like every reading; -inf before one.
+    rss: float = -math.inf
 
-    @property
-    def rss(self) -> float:
-        return self.rss_sum / self.rss_n if self.rss_n else -math.inf
+    def add_reading(self, z: float) -> None:
+        """Add one visit's mean reading (dBm) to the place's mean
+        (:func:`~ffs_bullet.observation.mean_dbm`)."""
+        self.visit_readings.append(z)
+        self.rss = mean_dbm(self.visit_readings)
 
 
 class TGSController(Controller):
@@ -95,8 +96,7 @@ class TGSController(Controller):
                 if not self.places[p].exits - self.places.keys():
                     self.frontier.discard(p)
         if reading is not None:
-            self.places[cell].rss_sum += reading
-            self.places[cell].rss_n += 1
+            self.places[cell].add_reading(reading)
         self.current = cell
         return cell
 
@@ -122,7 +122,7 @@ class TGSController(Controller):
         for h in self.headings(g, fallback):
             target = self.place((here[0] + step * math.cos(h), here[1] + step * math.sin(h)))
             if target not in self.places and \
-                    lane_clearance(here, h, points, self.task.robot_radius + SIDE_MARGIN) > reach:
+                    lane_clearance(here, h, points, self.task.robot_radius + SIDE_MARGIN_M) > reach:
                 out.append((h, target))
         return out
 
@@ -149,15 +149,15 @@ class TGSController(Controller):
         here = obs.position
         fallback = obs.pose[2] if self.heading is None else self.heading
         reading = self.memory.observe(obs)
-        g = self.memory.gradient(self.params.eta2) if reading is not None else np.zeros(2)
+        g = self.memory.gradient(self.params.eta2)
         cell = self.arrive(here, reading)
         points = obs.scan.hit_points() if obs.scan is not None else np.empty((0, 2))
         exits = self.ways_out(here, g, points, fallback)
         self.set_exits(cell, exits)
         info = {"gradient": [float(g[0]), float(g[1])], "places": len(self.places), "frontier": len(self.frontier)}
         if not self.frontier:
-            self.places = {cell: Place(self.places[cell].position, None, self.places[cell].rss_sum,
-                                       self.places[cell].rss_n)}
+            kept = self.places[cell]
+            self.places = {cell: Place(kept.position, None, kept.visit_readings, rss=kept.rss)}
             self.awaiting = {}
             exits = self.ways_out(here, g, points, fallback)
             self.set_exits(cell, exits)

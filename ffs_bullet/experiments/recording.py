@@ -5,7 +5,7 @@ commanded ``v`` (m/s) and ``omega`` (rad/s) and wheel speeds ``wheel_left``/``wh
 (rad/s); per decision: ``decision_t``, the believed pose ``decision_x/y/yaw``, the commanded
 ``decision_heading`` (rad) and ``decision_step`` (m), the aim point ``decision_target`` (m; the
 decision's own position where ``decision_has_target`` is false), the ``decision_mode`` (string),
-the RSS mean and count ``decision_rss_mean`` (dBm, -inf without a reading) / ``decision_rss_n``,
+the RSS mean and count ``decision_rss_mean`` (dBm, averaged as powers; -inf without a reading) / ``decision_rss_n``,
 and the scan's ``decision_scan_min`` (m). No array holds NaN, so equal runs compare equal. ``meta`` is a JSON string with the
 trial's specification, settings and result. Files are written atomically (temporary file,
 then rename), so a kill never leaves half a file.
@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..observation import mean_dbm
 from .files import atomic_write
 
 TICK_FIELDS = ("t", "x", "y", "yaw", "v", "omega", "wheel_left", "wheel_right")
@@ -40,13 +41,14 @@ class TrajectoryLog:
     def decision(self, obs, decision, controller) -> None:
         rss = np.asarray(obs.rss, dtype=float)
         finite = rss[np.isfinite(rss)]
+        rss_mean = mean_dbm(finite)
         target = decision.target if decision.target is not None else obs.pose[:2]
         scan_min = float(obs.scan.ranges.min()) if obs.scan is not None and len(obs.scan.ranges) else math.nan
         self.decisions.append({
             "t": obs.time, "x": obs.pose[0], "y": obs.pose[1], "yaw": obs.pose[2],
             "heading": decision.heading, "step": decision.step_length, "target_x": target[0], "target_y": target[1],
             "has_target": decision.target is not None,
-            "mode": decision.mode, "rss_mean": float(finite.mean()) if finite.size else -math.inf,
+            "mode": decision.mode, "rss_mean": rss_mean if finite.size else -math.inf,
             "rss_n": int(finite.size), "scan_min": scan_min})
         if self.keep_snapshots:
             snap = controller.snapshot()

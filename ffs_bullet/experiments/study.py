@@ -26,9 +26,10 @@ PAPER = {
     "gacrw": {"share_1_5": 0.24, "over_40": 9},
     "chemotaxis": {"share_1_5": 0.19, "over_40": 16},
 }
+PAPER["ffs-paper"] = PAPER["ffs"]  # the paper's rules alone: compared with the paper's FFS as well
 PAPER_TRIALS = 150
 BIN_WIDTH = 0.4
-TITLES = {"ffs": "Force field search", "gacrw": "Gradient ascent with correlated random walks",
+TITLES = {"ffs": "Force field search", "ffs-paper": "Force field search, the paper's rules alone", "gacrw": "Gradient ascent with correlated random walks",
           "tgs": "Theseus gradient search", "chemotaxis": "Chemotaxis", "ga": "Gradient ascent",
           "oracle": "Oracle (geodesic path, knows the map)"}
 

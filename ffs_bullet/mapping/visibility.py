@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from ..vectors import point_segment_distances
 from .geometry import cross
 
 TWO_PI = 2 * math.pi
@@ -31,9 +32,7 @@ def visible(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, max_distance:
         out &= np.einsum("ij,ij->i", rel, rel) <= max_distance * max_distance
     lines = np.asarray(lines, dtype=float).reshape(-1, 4)
     if max_distance is not None and len(lines):
-        a = lines[:, :2] - p
-        e = lines[:, 2:] - lines[:, :2]
-        lines = lines[_segment_distance(a, e, np.hypot(e[:, 0], e[:, 1])) <= max_distance]
+        lines = lines[point_segment_distances(p, lines)[0] <= max_distance]
     if not len(lines) or not out.any():
         return out
     line, tgt, offset, e = bearing_pairs(p, np.arctan2(rel[:, 1], rel[:, 0]), lines)
@@ -80,12 +79,3 @@ def _in_intervals(sorted_values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> 
     which = np.repeat(np.arange(len(lo)), count)
     starts = np.repeat(first - (np.cumsum(count) - count), count)
     return which, starts + np.arange(count.sum())
-
-
-def _segment_distance(a: np.ndarray, e: np.ndarray, elen: np.ndarray) -> np.ndarray:
-    """Distance (m) from the origin to segments a -> a + e."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.clip(-np.einsum("ij,ij->i", a, e) / (elen * elen), 0.0, 1.0)
-    t = np.where(np.isfinite(t), t, 0.0)
-    q = a + e * t[:, None]
-    return np.hypot(q[:, 0], q[:, 1])

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import InputError
 from .kinematics import wrap_angle
+from .lanes import SIDE_MARGIN_M, offsets_clearance
 
 #: Obstacle points farther than this (m) from the robot when a scan arrives are ignored.
 NEARBY_M = 2.0
@@ -41,7 +42,7 @@ class MotionConfig:
     turn_in_place: float = 0.6
     heading_gain: float = 3.0
     robot_radius: float = 0.177
-    side_margin: float = 0.03
+    side_margin: float = SIDE_MARGIN_M
     stop_distance: float = 0.30
     follow_distance: float = 0.36
     follow_gain: float = 2.5
@@ -59,21 +60,6 @@ class MotionConfig:
     def half_width(self) -> float:
         """Half the width of the lane that must be free ahead of the robot (m)."""
         return self.robot_radius + self.side_margin
-
-
-def lane_clearance(position: np.ndarray, heading: float, points: np.ndarray, half_width: float) -> float:
-    """Distance (m) ahead of ``position`` along ``heading`` to the first point inside the lane of
-    ``half_width`` (m); ``inf`` if the lane is free."""
-    return _clearance(np.asarray(points, dtype=float).reshape(-1, 2) - position, heading, half_width)
-
-
-def _clearance(offsets: np.ndarray, heading: float, half_width: float) -> float:
-    """:func:`lane_clearance` of obstacle points given as offsets (m) from the robot."""
-    c, s = math.cos(heading), math.sin(heading)
-    dx, dy = offsets[:, 0], offsets[:, 1]
-    ahead = dx * c + dy * s
-    inside = (ahead > 0) & (np.abs(dy * c - dx * s) < half_width)
-    return float(np.min(ahead, where=inside, initial=math.inf))
 
 
 class StepDriver:
@@ -136,7 +122,7 @@ class StepDriver:
         if abs(err) > cfg.turn_in_place:
             v = 0.0
         else:
-            ahead = _clearance(offsets, yaw, cfg.half_width)
+            ahead = offsets_clearance(offsets, yaw, cfg.half_width)
             room = max(0.0, min(ahead - cfg.robot_radius - 0.03, self.remaining))
             v = min(cfg.max_speed * math.cos(err), math.sqrt(2 * cfg.max_accel * room) + 0.02)
         return self._ramp(max(v, 0.0), omega, dt)
@@ -158,7 +144,7 @@ class StepDriver:
         if len(offsets) == 0:
             self.following = 0
             return self.heading
-        blocked = _clearance(offsets, self.heading, cfg.half_width) < cfg.stop_distance
+        blocked = offsets_clearance(offsets, self.heading, cfg.half_width) < cfg.stop_distance
         dist = np.hypot(offsets[:, 0], offsets[:, 1])
         i = int(np.argmin(dist))
         normal = math.atan2(-offsets[i, 1], -offsets[i, 0])  # from the nearest obstacle point to the robot

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..controllers.base import Calibration
+from ..observation import Calibration
 from ..world import MATERIALS
 from .config import RadioConfig
 from .fading import DiffuseField, ShadowField

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..controllers.base import Calibration
+from ..observation import Calibration
 from ..errors import InputError
 from .config import RadioConfig
 from .model import RadioModel, measure, model_for, quantised

@@ -23,7 +23,7 @@ import numpy as np
 import shapely
 
 from ..config import did_you_mean
-from ..controllers.base import Calibration
+from ..observation import Calibration
 from ..errors import InputError
 from .images import Walls
 from .model import measure, model_for

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from helpers import truncated_variance
 
 from ffs_bullet.analysis.crw import SIGMA, mean_cos, msd, rotate, sample_turning, turning_pdf
 from ffs_bullet.analysis.escape import EscapeChain, escape_chain
@@ -17,6 +18,14 @@ def test_turning_law_normalised_and_sampled():
     assert np.abs(draws).max() <= math.pi
     assert np.cos(draws).mean() == pytest.approx(mean_cos(), abs=0.005)
     assert draws.std() == pytest.approx(math.sqrt(np.trapezoid(w**2 * turning_pdf(w), w)), rel=0.01)
+
+
+@pytest.mark.parametrize("sigma", [0.3, math.pi / 2, math.pi, 2 * math.pi])
+def test_turning_sampler_has_the_moments_of_eq_19_for_any_sigma(sigma):
+    draws = sample_turning(np.random.default_rng(7), 20000, sigma)
+    assert np.all(np.abs(draws) <= math.pi)
+    assert abs(draws.mean()) < 0.04
+    assert draws.var() == pytest.approx(truncated_variance(sigma), rel=0.04)
 
 
 def test_msd_against_monte_carlo():

@@ -71,12 +71,3 @@ def test_motion_target_distance_floor():
     # below a 5 m floor both count as 5 m away: the direction along G decides, and both favour +x
     assert motion_target(cells, np.zeros(2), g, 0.1, 0.1, floor=5.0) == 0
     assert motion_target(cells, np.zeros(2), np.array([0.0, 1.0]), 0.1, 0.1, floor=5.0) == 1
-
-
-def test_segment_distances():
-    from ffs_bullet.controllers.ffs.equations import segment_distances
-
-    segs = np.array([[0.0, 0.0, 2.0, 0.0], [3.0, -1.0, 3.0, 1.0]])
-    pts = np.array([[1.0, 1.0], [-1.0, 0.0], [2.5, 0.5]])
-    assert segment_distances(pts, segs) == pytest.approx([1.0, 1.0, 0.5])
-    assert segment_distances(pts, np.empty((0, 4))).tolist() == [np.inf] * 3

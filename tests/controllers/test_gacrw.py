@@ -1,11 +1,10 @@
 import math
-from statistics import NormalDist
 
 import numpy as np
 import pytest
+from helpers import truncated_variance
 
 from ffs_bullet.controllers import TaskInfo, make_controller
-from ffs_bullet.controllers.gacrw import truncated_normal
 from ffs_bullet.motion.kinematics import wrap_angle
 from ffs_bullet.observation import Observation
 
@@ -18,21 +17,6 @@ def fresh(seed=0, **params):
     c = make_controller("gacrw", params)
     c.reset(TaskInfo(), np.random.default_rng(seed))
     return c
-
-
-def truncated_variance(sigma, bound=math.pi):
-    a = bound / sigma
-    n = NormalDist()
-    return sigma**2 * (1 - 2 * a * n.pdf(a) / (n.cdf(a) - n.cdf(-a)))
-
-
-@pytest.mark.parametrize("sigma", [0.3, math.pi / 2, math.pi, 2 * math.pi])
-def test_truncated_gaussian_sampler_has_the_moments_of_eq_19(sigma):
-    rng = np.random.default_rng(7)
-    draws = np.array([truncated_normal(rng, sigma) for _ in range(20000)])
-    assert np.all(np.abs(draws) <= math.pi)
-    assert abs(draws.mean()) < 0.04
-    assert draws.var() == pytest.approx(truncated_variance(sigma), rel=0.04)
 
 
 def test_follows_the_gradient_while_it_agrees_with_the_previous_motion():

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from ffs_bullet.controllers import TaskInfo, make_controller
-from ffs_bullet.controllers.base import Calibration
+from ffs_bullet.observation import Calibration
 
 
 @pytest.mark.parametrize("name", ["gacrw", "chemotaxis", "ga", "oracle"])

@@ -3,7 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from ffs_bullet.motion.driver import MotionConfig, StepDriver, lane_clearance
+from ffs_bullet.motion.driver import MotionConfig, StepDriver
+from ffs_bullet.motion.lanes import lane_clearance
 from ffs_bullet.motion.kinematics import integrate_pose
 
 

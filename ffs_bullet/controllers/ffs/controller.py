@@ -23,6 +23,12 @@ paper's random kick is an option) and a map with nothing left to search (``all_d
 unless ``restart`` forgets the discarded area and searches again: a missed frontier or an
 overshooting d_hat need not end the trial);
 after a failed trial, :meth:`diagnose` tells whether the true source had been discarded.
+
+Our additions to the paper's rules are parameters, each on by default and off in the paper's
+set (:data:`PAPER_RULES`, the controller ``ffs-paper``): ``commitment``, ``patience``,
+``restart``, ``seen_readings``, ``compensation_floor_d_hat``, ``frontier_targets``,
+``targets_with_room`` and ``plan_paths``. The readings of the printed equations that both sets
+share are stated where they are made, and in docs/paper-readings.md.
 """
 
 from __future__ import annotations
@@ -35,16 +41,21 @@ import numpy as np
 from ...errors import InputError
 from ...mapping import LineMap, MappingConfig, cell_indices
 from ...observation import Decision, Observation
+from ...vectors import nearest_segment_distance, unit
 from ..base import Controller, TaskInfo
-from ..memory import RssMemory, mean_power, rss_gradient
-from ..params import param
-from .equations import attraction, distance_lower_bound, force_direction, segment_distances, target_scores, unit
+from ..memory import RssMemory, mean_power
+from ..params import param, with_defaults
+from .equations import attraction, distance_lower_bound, force_direction, target_scores
 from .planning import grid_path, heading_along
+
+#: Cells whose room for the robot is checked at a time, in order of their eq. (15) score.
+ROOM_CHECK_BATCH = 32
 
 
 @dataclass(frozen=True)
 class FFSParams:
-    """FFS parameters; the defaults are the paper's (section 4.2)."""
+    """FFS parameters; the paper's (section 4.2) by default, and our additions on (see
+    :data:`PAPER_RULES` for the paper's rules alone)."""
 
     eps_hat: float = param(-0.65, -0.95, -0.05, help="assumed lower bound of the multipath factor (eq. 3)")
     eta1: float = param(1.0, 0.2, 3.0, help="radius (m) of the RSS average behind d_hat (eq. 4)")
@@ -63,14 +74,33 @@ class FFSParams:
     loop_visits: int = param(5, 2, 100, integer=True, tunable=False,
                              help="visits to one spot within the window that count as looping")
     loop_radius: float = param(0.2, 0.05, 1.0, tunable=False, help="radius (m) of a spot for looping")
-    commitment: float = param(10.0, 1.0, 1000.0, scale="log", help="keep the last motion target while its eq. 15 score is "
-                              "within this factor of the best (1: the paper's rule, re-chosen every step)")
-    patience: int = param(4, 2, 100, integer=True, tunable=False,
-                          help="decisions without getting 0.2 m closer to a target before it is given up")
     random_kick: bool = param(False, tunable=False, help="escape looping with random steps (the paper's kick)")
     kick_steps: int = param(3, 1, 20, integer=True, tunable=False, help="random steps of one kick")
+    # Our additions (each off in PAPER_RULES).
+    commitment: float = param(10.0, 1.0, 1000.0, scale="log", help="keep the last motion target while its eq. 15 score is "
+                              "within this factor of the best (1: the paper's rule, re-chosen every step)")
+    patience: int = param(4, 0, 100, integer=True, tunable=False,
+                          help="decisions without getting 0.2 m closer to a target before it is given up "
+                               "(0: never, the paper)")
     restart: bool = param(True, tunable=False, help="when no candidate cell and no frontier is left, forget the "
                           "discarded area and search again (the paper stops there: off gives all_discarded)")
+    seen_readings: bool = param(True, tunable=False, help="eqs. 4 and 7 use only the visited places in line of "
+                                "sight on the map (off: every place within eta1 / eta2, as printed)")
+    compensation_floor_d_hat: bool = param(True, tunable=False, help="a piece of B pulls as if no nearer than d_hat "
+                                           "(eq. 3: what it hides is that far at least; off: no nearer than a cell)")
+    frontier_targets: bool = param(True, tunable=False, help="with every candidate cell discarded, pick the motion "
+                                   "target among B's pieces (off: eq. 15 picks from C only, and an empty C ends)")
+    targets_with_room: bool = param(True, tunable=False, help="pick the motion target among the cells with room for "
+                                    "the robot (its radius clear of the mapped lines; off: any cell of eq. 15)")
+    plan_paths: bool = param(True, tunable=False, help="when a mapped wall hides the target, step along the shortest "
+                             "path to it through the detected area (off: straight at it, the bug layer goes around)")
+
+
+#: The paper's rules alone: every addition of ours off (the controller ``ffs-paper``).
+PAPER_RULES = {"commitment": 1.0, "patience": 0, "restart": False, "seen_readings": False,
+               "compensation_floor_d_hat": False, "frontier_targets": False, "targets_with_room": False,
+               "plan_paths": False}
+FFSPaperParams = with_defaults(FFSParams, "FFSPaperParams", PAPER_RULES)
 
 
 class FFSController(Controller):
@@ -89,7 +119,7 @@ class FFSController(Controller):
         self.kicks = 0
         self.restarts = 0
         self._last: dict = {}
-        self._roomy = (-1, np.empty((0, 2), dtype=np.int64))
+        self._room_cells = (-1, np.empty((0, 2), dtype=np.int64))  # (map version, grid indices with room)
         self._target = None
         self._progress = None  # (target, closest distance so far (m), decisions without progress)
         self._given_up: list[np.ndarray] = []
@@ -111,9 +141,9 @@ class FFSController(Controller):
             return Decision(heading=float(self.rng.uniform(-math.pi, math.pi)), step_length=p.step_length, mode="kick")
 
         cal = self.task.calibration
-        xs, zs = self._seen_readings(here, max(p.eta1, p.eta2))
-        p_star = mean_power(here, xs, zs, p.eta1)
-        g_hat = unit(rss_gradient(xs[-1], zs[-1], xs[:-1], zs[:-1], p.eta2) if len(zs) else np.zeros(2))
+        places = self._places_around(here, max(p.eta1, p.eta2))
+        p_star = mean_power(here, self.memory.positions[places], self.memory.readings[places], p.eta1)
+        g_hat = unit(self.memory.gradient(p.eta2, among=places))
         d_hat = distance_lower_bound(p_star, cal.p0_dbm, cal.d0, p.eps_hat)
         centres, ids = self.map.detected_cells(p.cell_size)
         self._discard(here, centres, ids, d_hat)
@@ -128,71 +158,77 @@ class FFSController(Controller):
                             reason="all_discarded", info={"d_hat": d_hat})
         return decision
 
-    def _seen_readings(self, here: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
-        """Visited positions within ``radius`` (m) that the map shows in line of sight of the robot,
-        and their mean readings (dBm), in visiting order, ending with the latest. Eqs. (4) and (7)
-        average "a small area centred at the current location"; a reading taken behind a wall
-        (through a doorway, in the next room) tells about another propagation path, and it
-        would drag P* down and d_hat past the true distance, or bend the gradient."""
-        xs, zs = self.memory.positions, self.memory.readings
-        d = xs - here
+    def _places_around(self, here: np.ndarray, radius: float) -> np.ndarray:
+        """Indices (in visiting order) of the remembered places within ``radius`` (m) that eqs. (4)
+        and (7) average: with ``seen_readings``, only those the map shows in line of sight of the
+        robot. The equations average "a small area centred at the current location"; a reading
+        taken behind a wall (through a doorway, in the next room) tells about another
+        propagation path, and it would drag P* down and d_hat past the true distance, or bend
+        the gradient."""
+        d = self.memory.positions - here
         near = np.flatnonzero(np.einsum("ij,ij->i", d, d) < radius * radius)
-        seen = near[self.map.visible_from(here, xs[near])]
-        return xs[seen], zs[seen]
+        if not self.params.seen_readings:
+            return near
+        return near[self.map.visible_from(here, self.memory.positions[near])]
 
     def _force_step(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float,
                     g_hat: np.ndarray) -> Decision | None:
         """Steps 3-5 of the module docstring: forces, motion target, heading; None when neither a
-        candidate cell nor a frontier is left."""
+        candidate cell nor (with ``frontier_targets``) a frontier is left.
+
+        Readings taken: each cell's pull is scaled by its measure in units of the paper's 2 ft
+        survey cells (``zeta_cell``), and a cell of C pulls as if no nearer than one cell side: the
+        printed 1 / r^2 of eq. (8) is unbounded for the cell under the robot. With
+        ``compensation_floor_d_hat`` a piece of B pulls as if no nearer than d_hat: what a
+        compensation line hides lies at least d_hat away (eq. 3), so a nearby pocket the laser has
+        not seen into cannot outweigh the open frontiers beyond d_hat."""
         p = self.params
         candidate = centres[~in_sorted(ids, self.discarded)]
         b_centres, b_lengths = self.map.compensation_cells(p.cell_size)
-
-        ref = p.zeta_cell
-        f_c = attraction(candidate, (p.cell_size / ref) ** 2, here, g_hat, p.zeta_C, p.tau_C, p.cell_size)
-        # What a compensation line hides lies at least d_hat away (eq. 3), so its pull is that of
-        # cells at max(r, d_hat): a nearby pocket the laser has not seen into cannot outweigh the
-        # open frontiers beyond d_hat.
-        b_floor = max(p.cell_size, d_hat)
-        f_b = attraction(b_centres, b_lengths / ref, here, g_hat, p.zeta_B, p.tau_B, b_floor)
+        f_c = attraction(candidate, (p.cell_size / p.zeta_cell) ** 2, here, g_hat, p.zeta_C, p.tau_C, p.cell_size)
+        b_min_distance = max(p.cell_size, d_hat) if p.compensation_floor_d_hat else p.cell_size
+        f_b = attraction(b_centres, b_lengths / p.zeta_cell, here, g_hat, p.zeta_B, p.tau_B, b_min_distance)
         g = force_direction(f_b, f_c)
         self._last = {"here": here, "candidate": candidate, "g": g, "d_hat": d_hat}
         info = {"d_hat": d_hat, "candidate_cells": int(len(candidate)), "discarded_cells": int(len(self.discarded))}
-        mode, pool, floor = "force", candidate, 0.0
-        if not len(candidate):  # every mapped candidate discarded: the frontiers are left
-            mode, pool, floor = "frontier", b_centres, b_floor
-        target = self._choose_target(pool, here, g, floor, mode)
+        mode, choices, floor = "force", candidate, 0.0
+        if not len(candidate) and p.frontier_targets:  # every mapped candidate discarded: the frontiers are left
+            mode, choices, floor = "frontier", b_centres, b_min_distance
+        target = self._choose_target(choices, here, g, floor, mode)
         if target is None:
             return None
         heading, planned = self._heading_to(here, target, ids)
         return Decision(heading=heading, step_length=p.step_length, target=(float(target[0]), float(target[1])),
                         mode=mode + ("-planned" if planned else ""), info=info)
 
-    def _choose_target(self, pool: np.ndarray, here: np.ndarray, g: np.ndarray, floor: float, mode: str):
-        """Eq. (15)'s best cell of ``pool`` among those the robot fits in (its radius clear of
-        every mapped line: a sliver of S_k in a corner is no place to head for), unless the last
-        target still scores within ``commitment`` of the best: a target is kept rather than
-        re-chosen when nearly equal choices would make the robot dither between them. The last
-        target lives on as the pool cell nearest to it, within two steps (frontiers recede as the
-        robot sees further). A target the robot has not come 0.2 m closer to in ``patience``
-        decisions is given up for good (it cannot be reached)."""
+    def _choose_target(self, choices: np.ndarray, here: np.ndarray, g: np.ndarray, floor: float, mode: str):
+        """Eq. (15)'s best of the cells ``choices`` (with ``targets_with_room``, among those the
+        robot fits in: its radius clear of every mapped line, for a sliver of S_k in a corner is
+        no place to head for), unless the last target still scores within ``commitment`` of the
+        best: a target is kept rather than re-chosen when nearly equal choices would make the
+        robot dither between them. The last target lives on as the cell of ``choices`` nearest to
+        it, within two steps (frontiers recede as the robot sees further). A target the robot has
+        not come 0.2 m closer to in ``patience`` decisions is given up for good (it cannot be
+        reached). Cells within one cell side of the robot are never chosen (eq. 15's 1 / r would
+        pick the robot's own cell, and the robot would not move)."""
         p = self.params
-        scores = target_scores(pool, here, g, p.tau_G, p.cell_size, floor)
-        if len(self._given_up) and len(pool):
-            near = np.hypot(*(pool[:, None, :] - np.asarray(self._given_up)[None]).transpose(2, 0, 1)).min(axis=1)
+        scores = target_scores(choices, here, g, p.tau_G, p.cell_size, floor)
+        if len(self._given_up) and len(choices):
+            near = np.hypot(*(choices[:, None, :] - np.asarray(self._given_up)[None]).transpose(2, 0, 1)).min(axis=1)
             scores[near < 2 * p.cell_size] = -np.inf
         if not len(scores) or not np.isfinite(scores).any():
             self._target = None
             return None
-        best = self._best_roomy(pool, scores)
+        best = self._best_with_room(choices, scores) if p.targets_with_room else int(np.argmax(scores))
         last = self._target
         if last is not None and last[0] == mode:
-            gap = np.hypot(*(pool - last[1]).T)
+            gap = np.hypot(*(choices - last[1]).T)
             k = int(np.argmin(gap))
             if gap[k] <= 2 * p.step_length and np.isfinite(scores[k]) and scores[k] * p.commitment >= scores[best]:
                 best = k
-        target = pool[best].copy()
-        self._track_progress(target, here)
+        target = choices[best].copy()
+        if p.patience:
+            self._track_progress(target, here)
         self._target = (mode, target)
         self._last["target"] = target
         return target
@@ -210,24 +246,29 @@ class FFSController(Controller):
             self._given_up.append(self._progress[0])
             self._progress = None
 
-    def _best_roomy(self, pool: np.ndarray, scores: np.ndarray, look: int = 32) -> int:
-        """Index of the highest-scoring of the ``look`` best cells with room for the robot (the
-        best overall if none has)."""
-        top = np.argsort(-scores, kind="stable")[:look]
-        top = top[np.isfinite(scores[top])]
-        roomy = segment_distances(pool[top], self.map.lines) >= self.task.robot_radius
-        return int(top[np.argmax(roomy)]) if roomy.any() else int(top[0])
+    def _best_with_room(self, choices: np.ndarray, scores: np.ndarray) -> int:
+        """Index of the highest-scoring cell of ``choices`` with room for the robot (the best
+        overall if none has). Cells are checked in order of their score, ``ROOM_CHECK_BATCH`` at
+        a time, so the usual case costs one small distance computation."""
+        order = np.argsort(-scores, kind="stable")
+        order = order[np.isfinite(scores[order])]
+        for start in range(0, len(order), ROOM_CHECK_BATCH):
+            batch = order[start:start + ROOM_CHECK_BATCH]
+            room = nearest_segment_distance(choices[batch], self.map.lines) >= self.task.robot_radius
+            if room.any():
+                return int(batch[np.argmax(room)])
+        return int(order[0])
 
     def _heading_to(self, here: np.ndarray, target: np.ndarray, ids: np.ndarray) -> tuple[float, bool]:
-        """Heading (rad) straight to ``target`` when the map shows no wall between, else along the
-        shortest path through the detected cells with room for the robot, to the roomy cell
-        nearest the target (a target cell against a wall is no place to drive into); and whether
-        a path was planned."""
+        """Heading (rad) straight to ``target`` when the map shows no wall between (or without
+        ``plan_paths``), else along the shortest path through the detected cells with room for
+        the robot, to the cell with room nearest the target (a target cell against a wall is no
+        place to drive into); and whether a path was planned."""
         straight = math.atan2(target[1] - here[1], target[0] - here[0])
-        if self.map.visible_from(here, target[None])[0]:
+        if not self.params.plan_paths or self.map.visible_from(here, target[None])[0]:
             return straight, False
         size = self.params.cell_size
-        free = self._roomy_cells(ids)
+        free = self._cells_with_room(ids)
         if not len(free):
             return straight, False
         goal = free[int(np.argmin(np.hypot(*((free + 0.5) * size - target).T)))]
@@ -236,15 +277,15 @@ class FFSController(Controller):
             return straight, False
         return heading_along((path + 0.5) * size, here, self.map.visible_from, 2 * self.params.step_length), True
 
-    def _roomy_cells(self, ids: np.ndarray) -> np.ndarray:
+    def _cells_with_room(self, ids: np.ndarray) -> np.ndarray:
         """Grid indices of the detected cells whose centres keep the robot's radius from every
         mapped line: where planned paths may run (cached per map version)."""
-        if self._roomy[0] != self.map.version:
+        if self._room_cells[0] != self.map.version:
             size = self.params.cell_size
             ij = np.column_stack(cell_indices(ids))
-            clear = segment_distances((ij + 0.5) * size, self.map.lines) >= self.task.robot_radius
-            self._roomy = (self.map.version, ij[clear])
-        return self._roomy[1]
+            clear = nearest_segment_distance((ij + 0.5) * size, self.map.lines) >= self.task.robot_radius
+            self._room_cells = (self.map.version, ij[clear])
+        return self._room_cells[1]
 
     def _discard(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float) -> None:
         """Eqs. (5)-(6): add the cells within d_hat (m) that the robot sees to D.
@@ -305,3 +346,10 @@ def in_sorted(values: np.ndarray, sorted_array: np.ndarray) -> np.ndarray:
         return np.zeros(len(values), dtype=bool)
     at = np.minimum(np.searchsorted(sorted_array, values), len(sorted_array) - 1)
     return sorted_array[at] == values
+
+
+class FFSPaperController(FFSController):
+    """FFS with the paper's rules alone (:data:`PAPER_RULES`): every addition of ours off."""
+
+    name = "ffs-paper"
+    Params = FFSPaperParams

@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from ...vectors import unit_vectors
+
 
 def distance_lower_bound(p_star_dbm: float, p0_dbm: float, d0: float, eps_hat: float) -> float:
     """Eq. (3): d_hat = d0 * sqrt((1 + eps_hat) * P0 / P*) (m), P0 and P* as linear powers.
@@ -23,15 +25,6 @@ def distance_lower_bound(p_star_dbm: float, p0_dbm: float, d0: float, eps_hat: f
     if not math.isfinite(p_star_dbm):
         return 0.0
     return d0 * 10.0 ** ((p0_dbm - p_star_dbm + 10.0 * math.log10(1.0 + eps_hat)) / 20.0)
-
-
-def unit_vectors(points: np.ndarray, origin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(U, r): unit vectors from ``origin`` to each point and the distances r (m); U = 0 where r = 0."""
-    d = points - origin
-    r = np.hypot(d[:, 0], d[:, 1])
-    with np.errstate(invalid="ignore", divide="ignore"):
-        u = np.where(r[:, None] > 0, d / r[:, None], 0.0)
-    return u, r
 
 
 def transfer_weight(g_hat: np.ndarray, u: np.ndarray, tau: float) -> np.ndarray:
@@ -91,21 +84,3 @@ def motion_target(cells: np.ndarray, origin: np.ndarray, g: np.ndarray, tau_g: f
         return -1
     i = int(np.argmax(score))
     return i if math.isfinite(score[i]) else -1
-
-
-def segment_distances(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
-    """Distance (m) from each point (n, 2) to the nearest segment (m, 4: x0, y0, x1, y1); inf
-    without segments."""
-    if len(segments) == 0 or len(points) == 0:
-        return np.full(len(points), np.inf)
-    a, b = segments[:, :2], segments[:, 2:]
-    ab = b - a
-    t = np.einsum("nmk,mk->nm", points[:, None, :] - a[None], ab) / np.maximum(np.einsum("mk,mk->m", ab, ab), 1e-12)
-    closest = a[None] + np.clip(t, 0.0, 1.0)[..., None] * ab[None]
-    return np.sqrt(((points[:, None, :] - closest) ** 2).sum(axis=2)).min(axis=1)
-
-
-def unit(v: np.ndarray) -> np.ndarray:
-    """``v`` / |v|, or zero."""
-    n = math.hypot(v[0], v[1])
-    return v / n if n > 0 else np.zeros(2)

@@ -1,0 +1,40 @@
+"""Plane vectors and segments (m), numpy only: the small geometry that the mapping, the
+controllers and the gradient-field analysis share. Segments are rows x0, y0, x1, y1."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def unit(v: np.ndarray) -> np.ndarray:
+    """``v`` scaled to length 1 along its last axis: a (2,) vector or the rows of an (n, 2)
+    array; a zero vector stays zero."""
+    v = np.asarray(v, dtype=float)
+    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.where(norm > 0, norm, 1.0)
+
+
+def unit_vectors(points: np.ndarray, origin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(U, r): unit vectors (n, 2) from ``origin`` to each of ``points`` and the distances r (n,)
+    in m; U = 0 where r = 0."""
+    d = np.asarray(points, dtype=float) - origin
+    r = np.hypot(d[:, 0], d[:, 1])
+    return d / np.where(r > 0, r, 1.0)[:, None], r
+
+
+def point_segment_distances(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Distance (m) from each of ``points`` (n, 2) to each of ``segments`` (k, 4): an (n, k) array."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    segments = np.asarray(segments, dtype=float).reshape(-1, 4)
+    a, ab = segments[:, :2], segments[:, 2:] - segments[:, :2]
+    t = np.einsum("nmk,mk->nm", points[:, None, :] - a[None], ab) / np.maximum(np.einsum("mk,mk->m", ab, ab), 1e-12)
+    closest = a[None] + np.clip(t, 0.0, 1.0)[..., None] * ab[None]
+    return np.sqrt(((points[:, None, :] - closest) ** 2).sum(axis=2))
+
+
+def nearest_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Distance (m) from each of ``points`` (n, 2) to the nearest of ``segments`` (k, 4); inf
+    without segments."""
+    if len(segments) == 0 or len(points) == 0:
+        return np.full(len(points), np.inf)
+    return point_segment_distances(points, segments).min(axis=1)
