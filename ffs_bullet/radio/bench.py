@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import shapely
@@ -14,10 +15,24 @@ from .model import model_for
 BENCH_POINTS = 20_000
 
 
-def rss_points_per_second(plan_name: str = "steinman6", points: int = BENCH_POINTS, repeats: int = 3) -> float:
-    """Model evaluations per CPU second of this thread (one core) at ``points`` random points of
-    the free space of world ``plan_name`` (first source, default settings, model already built;
-    best of ``repeats``). The model runs no BLAS, so the thread's time is all of its work."""
+@dataclass(frozen=True)
+class BenchRun:
+    """What the bench evaluated: ``xy`` (n, 2) points (m), the model's ``power_dbm`` (n,) there,
+    and the best of the timed evaluations (``seconds`` of this thread's CPU time)."""
+
+    xy: np.ndarray
+    power_dbm: np.ndarray
+    seconds: float
+
+    @property
+    def points_per_second(self) -> float:
+        return len(self.xy) / max(self.seconds, 1e-9)
+
+
+def bench_run(plan_name: str = "steinman6", points: int = BENCH_POINTS, repeats: int = 3) -> BenchRun:
+    """Time the model at ``points`` random points of the free space of world ``plan_name``
+    (first source, default settings, model already built; best of ``repeats``). The model runs
+    no BLAS, so the thread's time is all of its work."""
     plan = load_world(plan_name)
     model = model_for(plan, plan.sources[0], RadioConfig())
     rng = np.random.default_rng(0)
@@ -30,9 +45,14 @@ def rss_points_per_second(plan_name: str = "steinman6", points: int = BENCH_POIN
         xy = np.vstack([xy, batch[shapely.contains_xy(plan.free_space, batch[:, 0], batch[:, 1])]])
     xy = xy[:points]
     model.power_dbm(xy[:64])
-    best = float("inf")
+    best, power = float("inf"), None
     for _ in range(repeats):
         start = time.thread_time()
-        model.power_dbm(xy)
+        power = model.power_dbm(xy)
         best = min(best, time.thread_time() - start)
-    return len(xy) / max(best, 1e-9)
+    return BenchRun(xy=xy, power_dbm=power, seconds=best)
+
+
+def rss_points_per_second(plan_name: str = "steinman6", points: int = BENCH_POINTS, repeats: int = 3) -> float:
+    """Model evaluations per CPU second of this thread (one core): :func:`bench_run`'s rate."""
+    return bench_run(plan_name, points, repeats).points_per_second

@@ -65,6 +65,19 @@ def test_sweep_config_rejects_an_unknown_axis():
         SweepConfig(vary="N", values=(2,))
 
 
+@pytest.mark.parametrize("vary", ["m", "k"])
+def test_reduced_figures_reach_the_paper(vary):
+    """Figs. 8 and 9 at their end points, 200 trials each: the paper's space (N = 100, k = 15 or
+    m = 10), FFS near 40 and below its bound, GACRW's analytic cost inside its simulated 95 %
+    interval and growing with m or k."""
+    rows = run_sweep(SweepConfig(vary=vary, values=(2, 10), trials=200, seed=1, workers=1))
+    for row in rows:
+        assert row["ffs_sim"] <= 1.05 * row["ffs_analytic"] and row["ffs_failure_rate"] == 0
+        assert row["gacrw_sim_lo"] <= row["gacrw_analytic"] <= row["gacrw_sim_hi"]
+    assert rows[-1]["gacrw_sim"] >= 2 * rows[-1]["ffs_sim"] and max(r["ffs_sim"] for r in rows) < 60
+    assert rows[0]["gacrw_analytic"] < rows[1]["gacrw_analytic"]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("vary", ["m", "k"])
 def test_full_figures_reach_the_paper(vary):

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from ffs_bullet.controllers import TaskInfo, make_controller
 from ffs_bullet.controllers.ffs.controller import in_sorted
@@ -14,11 +15,21 @@ from ffs_bullet.observation import Calibration, Observation
 FACES = np.array([[0, 0, 10, 0], [10, 0, 10, 8], [10, 8, 8, 8], [8, 8, 8, 2], [8, 2, 0, 2], [0, 2, 0, 0]], float)
 
 
-def ffs_after_one_scan(pose, rss_dbm, p0_dbm=-35.9, **params):
-    ffs = make_controller("ffs", params)
+def fresh(name="ffs", p0_dbm=-35.9, **params):
+    ffs = make_controller(name, params)
     ffs.reset(TaskInfo(calibration=Calibration(p0_dbm)), np.random.default_rng(0))
-    obs = Observation(time=0.0, step=0, pose=pose, scan=synthetic_scan(FACES, pose), rss=np.full(10, rss_dbm))
-    return ffs, ffs.decide(obs)
+    return ffs
+
+
+def at(pose, rss, step=0):
+    """An observation at ``pose`` in the L corridor with ten readings of ``rss`` (dBm)."""
+    return Observation(time=float(step), step=step, pose=pose, scan=synthetic_scan(FACES, pose),
+                       rss=np.full(10, rss, dtype=float))
+
+
+def ffs_after_one_scan(pose, rss_dbm, p0_dbm=-35.9, **params):
+    ffs = fresh("ffs", p0_dbm, **params)
+    return ffs, ffs.decide(at(pose, rss_dbm))
 
 
 def test_discarded_area_stops_at_walls():
@@ -113,4 +124,77 @@ def test_closed_loop_ffs_finds_the_source_in_the_corridor():
     result = run_trial(TrialSpec(world="corridor", source="A", controller="ffs", seed=3, start=(4.0, 1.0)))
     assert result.success, result.reason
     assert result.cost_indicator < 3.0
-    assert result.info["decision_ms_median"] > 0
+
+
+def test_the_gradient_is_eq7_where_the_robot_is_and_none_when_its_readings_dropped_out():
+    ffs = fresh()
+    ffs.decide(at((2.0, 1.0, 0.0), -50.0, 0))
+    ffs.decide(at((2.5, 1.0, 0.0), -49.0, 1))
+    d = ffs.decide(at((2.5, 1.5, 0.0), -47.0, 2))
+    # eq. 7 at (2.5, 1.5): 3 (0.5, 0.5) / 0.5 = (3, 3) from (2, 1), plus 2 (0, 0.5) / 0.25 = (0, 4) from (2.5, 1)
+    assert d.info["gradient"] == pytest.approx([3 / math.sqrt(58), 7 / math.sqrt(58)])
+    # at (3, 1.5) every reading dropped out: no z_n, no gradient (not the last place's gradient)
+    d = ffs.decide(at((3.0, 1.5, 0.0), np.nan, 3))
+    assert d.info["gradient"] == [0.0, 0.0]
+
+
+def test_readings_at_one_place_and_around_it_are_averaged_as_powers():
+    # ten readings, five at -40 dBm and five at -60 dBm: 10 log10((1e-4 + 1e-6) / 2) = -42.97 dBm
+    ffs = fresh()
+    rss = np.array([-40.0] * 5 + [-60.0] * 5)
+    d = ffs.decide(Observation(time=0.0, step=0, pose=(5.0, 1.0, 0.0), scan=synthetic_scan(FACES, (5.0, 1.0, 0.0)),
+                               rss=rss))
+    p_star = 10 * math.log10((1e-4 + 1e-6) / 2)
+    assert d.info["d_hat"] == pytest.approx(math.sqrt(0.35) * 10 ** ((-35.9 - p_star) / 20))
+
+
+def test_ffs_paper_is_ffs_with_every_addition_off():
+    ours, paper = make_controller("ffs").params, make_controller("ffs-paper").params
+    additions = {"commitment": 1.0, "patience": 0, "restart": False, "seen_readings": False,
+                 "compensation_floor_d_hat": False, "frontier_targets": False, "targets_with_room": False,
+                 "plan_paths": False}
+    for name, value in vars(ours).items():
+        assert getattr(paper, name) == additions.get(name, value), name
+    for name, value in additions.items():
+        assert getattr(ours, name) != value, name  # each addition is on in ffs
+    assert make_controller("ffs-paper", {"commitment": 5}).params.commitment == 5.0
+
+
+def test_without_frontier_targets_an_empty_c_ends_the_search():
+    # From (1, 1) weak RSS discards everything seen; the vertical leg, hidden by the corner, is
+    # behind compensation lines. ffs heads for a frontier, the paper's rule picks from C only.
+    ffs, d = ffs_after_one_scan((1.0, 1.0, 0.0), -70.0, restart=False)
+    assert not d.done and d.mode.startswith("frontier") and d.info["candidate_cells"] == 0
+    paper = fresh("ffs-paper")
+    d = paper.decide(at((1.0, 1.0, 0.0), -70.0))
+    assert d.done and d.reason == "all_discarded"
+
+
+def test_readings_behind_a_wall_count_only_in_the_papers_rule():
+    # (7.7, 1.8) and (8.2, 2.3) are 0.71 m apart, on either side of the inner corner (8, 2): the
+    # wall x = 8 (y >= 2) lies between. The robot reads -80 dBm at the first, -40 dBm at the second.
+    def d_hat_at_second(name):
+        c = fresh(name)
+        c.decide(at((7.7, 1.8, 0.0), -80.0, 0))
+        return c.decide(at((8.2, 2.3, 1.57), -40.0, 1)).info["d_hat"]
+
+    bound = lambda p_star: math.sqrt(0.35) * 10 ** ((-35.9 - p_star) / 20)  # noqa: E731
+    assert d_hat_at_second("ffs") == pytest.approx(bound(-40.0))
+    assert d_hat_at_second("ffs-paper") == pytest.approx(bound(10 * math.log10((1e-8 + 1e-4) / 2)))
+
+
+def test_the_target_is_the_best_cell_with_room_even_beyond_the_first_batch():
+    from types import SimpleNamespace
+
+    from ffs_bullet.controllers.ffs.controller import ROOM_CHECK_BATCH
+
+    ffs = fresh()
+    n = ROOM_CHECK_BATCH + 8
+    # cells along y = 0.1, 0.1 m from a wall on y = 0, scoring highest first, except the last
+    # eight, which stand 1 m from the wall
+    choices = np.column_stack([np.arange(n) * 0.2, np.where(np.arange(n) < n - 8, 0.1, 1.0)])
+    scores = 1.0 / (1.0 + np.arange(n))
+    ffs.map = SimpleNamespace(lines=np.array([[-1.0, 0.0, 100.0, 0.0]]))
+    assert ffs._best_with_room(choices, scores) == n - 8
+    ffs.map = SimpleNamespace(lines=np.array([[-1.0, 0.0, 100.0, 0.0], [-1.0, 1.05, 100.0, 1.05]]))
+    assert ffs._best_with_room(choices, scores) == 0  # no cell has room: the best overall

@@ -87,9 +87,20 @@ def test_climbs_a_smooth_field_to_its_peak_then_stops_looping():
     assert np.linalg.norm(pos - peak) < 1.0
 
 
-def test_runs_a_trial():
+def test_a_trial_ends_looping_once_its_last_positions_converged():
+    from ffs_bullet.experiments.recording import TrajectoryLog
     from ffs_bullet.experiments.trial import TrialSpec, run_trial
 
-    r = run_trial(TrialSpec(world="corridor", source="B", controller="ga", seed=2))
-    assert r.controller == "ga" and r.reason in ("success", "looping", "stuck", "travel_budget", "time_budget",
-                                                 "decision_budget")
+    log = TrajectoryLog()
+    r = run_trial(TrialSpec(world="corridor", source="B", controller="ga", seed=2), log=log)
+    a, p = log.arrays(), GAParams()
+    pts = np.column_stack([a["decision_x"], a["decision_y"]])
+    assert r.controller == "ga" and r.reason == "looping" and r.final_distance_m > 0.6096
+    assert r.steps == len(pts) > p.loop_window
+
+    def spread(window):
+        return np.hypot(*(window - window.mean(axis=0)).T).max()
+
+    # the trial ends at the first decision whose last loop_window positions lie within loop_radius
+    assert spread(pts[-p.loop_window:]) <= p.loop_radius
+    assert all(spread(pts[k - p.loop_window:k]) > p.loop_radius for k in range(p.loop_window, len(pts)))

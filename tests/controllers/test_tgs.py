@@ -83,3 +83,11 @@ def test_open_headings_are_taken_from_the_laser():
                      max_range=10.0)
     d = c.decide(obs(x, y, -50.0, yaw=0.0, scan=scan))
     assert d.mode == "explore" and abs(d.heading) >= math.pi / 2 - 1e-9
+
+
+def test_a_place_read_twice_keeps_the_power_mean_of_its_visits():
+    c = fresh()
+    c.decide(obs(0.10, 0.10, -40.0, scan=ring(0.10, 0.10, 3.0)))
+    c.decide(obs(0.30, 0.20, -60.0, scan=ring(0.30, 0.20, 3.0)))  # the same place, CELL on a side
+    assert len(c.places) == 1
+    assert c.places[(0, 0)].rss == pytest.approx(10 * math.log10((1e-4 + 1e-6) / 2))

@@ -56,7 +56,10 @@ def test_reduced_study_has_one_row_per_trial_and_paired_starts(uninterrupted):
         for t in range(batch.trials):
             assert {tuple(by[s, t, c]["start"]) for c in batch.controllers} == {starts[t]}  # paired
     assert set(summary["controllers"]) == set(CONTROLLERS)
-    assert summary["controllers"]["oracle"]["success_rate"] > 0
+    for c in CONTROLLERS:  # the summary's rates are the rows' successes, and the oracle makes every trial
+        mine = [r for r in rows if r["controller"] == c]
+        assert summary["controllers"][c]["success_rate"] == sum(r["success"] for r in mine) / len(mine)
+    assert summary["controllers"]["oracle"]["success_rate"] == 1.0
     for name in ("histogram.png", "table.md", "table.csv", "summary.json", "batch.json"):
         assert (out / name).stat().st_size > 0
 
@@ -135,7 +138,7 @@ def test_sigkill_at_a_random_moment_then_rerun_ends_with_the_uninterrupted_figur
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not ((out / "trials.jsonl").exists() and lines(out)):
         time.sleep(0.02)
-    delay = random.uniform(0.0, 1.0)
+    delay = random.Random(2013).uniform(0.0, 1.0)  # seeded: a failure can be reproduced
     time.sleep(delay)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()

@@ -3,7 +3,9 @@ import pytest
 
 from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.faults import FaultSpec, load_faults, parse_faults
+from ffs_bullet.experiments.recording import TrajectoryLog
 from ffs_bullet.experiments.trial import TrialSettings, TrialSpec, run_trial
+from ffs_bullet.motion.driver import MotionConfig
 from ffs_bullet.observation import LaserScan
 
 
@@ -66,9 +68,21 @@ def test_fault_specs_are_validated():
 
 
 def test_a_trial_records_its_faults_and_a_blocked_passage_is_driven_around():
+    # a 0.5 m box across the corridor's centre line at x = 14 m, in the way from (3, 1) to A (26, 1)
     spec = TrialSpec(world="corridor", source="A", controller="oracle", seed=1, start=(3.0, 1.0))
-    faults = FaultSpec(block_at="14,0.6", block_size=0.5, block_from=0.0, block_for=60.0, laser_dropout=0.1)
-    result = run_trial(spec, TrialSettings(faults=faults))
-    assert result.success
+    faults = FaultSpec(block_at="14,1", block_size=0.5, block_from=0.0, block_for=60.0, laser_dropout=0.1)
+    log = TrajectoryLog()
+    result = run_trial(spec, TrialSettings(faults=faults), log=log)
+    assert result.success and result.collisions == 0
     assert result.faults["block_shown"] and result.faults["beams_dropped"] > 0
     assert result.faults["spec"]["laser_dropout"] == 0.1
+    a = log.arrays()
+    x, y = a["x"], a["y"]
+    radius = MotionConfig().robot_radius
+    # the robot's body never touches the box: its centre stays a radius from the 0.5 m square
+    gap = np.hypot(np.maximum(np.abs(x - 14.0) - 0.25, 0.0), np.maximum(np.abs(y - 1.0) - 0.25, 0.0))
+    assert gap.min() > radius
+    # it passed the box beside it, and the detour made the path longer than the straight 23 m
+    beside = np.abs(x - 14.0) <= 0.25
+    assert beside.any() and (np.abs(y[beside] - 1.0) > 0.25 + radius).all()
+    assert result.path_length_m > (26.0 - 3.0 - 0.6096) + 0.3

@@ -3,7 +3,7 @@ import pytest
 
 from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.recording import TrajectoryLog
-from ffs_bullet.experiments.trial import Budget, TrialSettings, TrialSpec, run_trial, trial_streams
+from ffs_bullet.experiments.trial import Budget, TrialSettings, TrialSpec, run_trial
 
 
 def run_logged(spec, settings=TrialSettings()):
@@ -22,11 +22,33 @@ def test_same_seed_gives_a_bit_identical_trajectory():
 
 
 def test_different_trials_start_elsewhere_and_starts_do_not_depend_on_the_controller():
-    a = run_trial(TrialSpec(world="corridor", source="B", controller="oracle", seed=5, trial=0))
-    b = run_trial(TrialSpec(world="corridor", source="B", controller="oracle", seed=5, trial=1))
-    assert a.start != b.start
-    s1, s2 = trial_streams(5, 1)["start"], trial_streams(5, 1)["start"]
-    assert s1.random() == s2.random()
+    short = TrialSettings(budget=Budget(travel_factor=0.05, min_travel=1.0))  # the start is all we look at
+    starts = {(c, t): run_trial(TrialSpec(world="steinman6", source="B", controller=c, seed=5, trial=t), short).start
+              for c in ("oracle", "gacrw", "ffs") for t in (0, 1)}
+    for t in (0, 1):
+        assert starts["oracle", t] == starts["gacrw", t] == starts["ffs", t]
+    assert starts["oracle", 0][:2] != starts["oracle", 1][:2]
+
+
+def test_decision_timings_are_the_median_and_max_of_the_decide_calls_in_ms(monkeypatch):
+    import ffs_bullet.experiments.trial as trial_module
+
+    class Clock:
+        """A clock that advances 2 ms each time it is read: a decide() call, bracketed by two
+        readings, takes exactly 2 ms."""
+
+        def __init__(self):
+            self.now = 0.0
+
+        def perf_counter(self):
+            self.now += 0.002
+            return self.now
+
+    monkeypatch.setattr(trial_module, "time", Clock())
+    result = run_trial(TrialSpec(world="corridor", source="B", controller="oracle", seed=1))
+    assert result.success and result.steps > 5
+    assert result.info["decision_ms_median"] == pytest.approx(2.0)
+    assert result.info["decision_ms_max"] == pytest.approx(2.0)
 
 
 def test_fixed_start_and_budget_failure():

@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ffs_bullet.errors import InputError
-from ffs_bullet.world import WORLDS_DIR, load_world, parse_world
+from ffs_bullet.world import WORLDS_DIR, parse_world
 
 SHIPPED = [yaml.safe_load((WORLDS_DIR / f"{n}.yaml").read_text()) for n in ("steinman6", "corridor", "office")]
 
@@ -91,8 +91,3 @@ def test_degenerate_geometry_is_handled_or_refused(tmp_path):
     far["walls"][0]["polyline"][1] = [1e9, 0]
     with pytest.raises(InputError, match="coordinates within"):
         parse_world(far, "far.yaml")
-
-
-def test_shipped_worlds_still_load():
-    for name in ("steinman6", "corridor", "office"):
-        load_world(name)

@@ -32,22 +32,58 @@ def boundary_samples(area, step=0.02):
     return np.vstack(pts)
 
 
-def unexplained(m: LineMap) -> float:
-    """Largest distance from S_k's boundary, where the map saw no surface, to L_k and B_k together."""
+def seen_between_hits(points, scans, faces) -> np.ndarray:
+    """Whether each of ``points`` lies, for some scan, between two neighbouring beams that both
+    hit one true wall face (or two faces meeting at a corner), no nearer to the laser than the
+    nearer hit and no farther than the farther one: surface the laser saw, wherever S_k's
+    boundary runs between those hits. From the scans and the true walls alone."""
+    ends = np.vstack([faces[:, :2], faces[:, 2:]])
+    n = len(faces)
+    touching = np.hypot(*(ends[:, None] - ends[None]).transpose(2, 0, 1)) < 1e-9
+    adjacent = touching[:n, :n] | touching[:n, n:] | touching[n:, :n] | touching[n:, n:]
+    out = np.zeros(len(points), dtype=bool)
+    for scan in scans:
+        order = np.argsort(np.mod(scan.world_angles, 2 * np.pi))
+        bearing, ranges, hit = np.mod(scan.world_angles, 2 * np.pi)[order], scan.ranges[order], scan.hit[order]
+        ends_xy = scan.points[order]
+        d = np.stack([distance_to_segments(ends_xy, faces[k:k + 1]) for k in range(n)], axis=1)
+        face, on = d.argmin(axis=1), hit & (d.min(axis=1) < 0.05)
+        nxt = np.roll(np.arange(len(order)), -1)
+        pair = on & on[nxt] & adjacent[face, face[nxt]]
+        rel = points - np.asarray(scan.origin[:2])
+        theta = np.mod(np.arctan2(rel[:, 1], rel[:, 0]), 2 * np.pi)
+        r = np.hypot(rel[:, 0], rel[:, 1])
+        i = (np.searchsorted(bearing, theta, side="right") - 1) % len(order)
+        for j in ((i - 1) % len(order), i, nxt[i]):  # a point on a beam belongs to the pairs either side
+            since = np.mod(theta - bearing[j] + 1e-7, 2 * np.pi) - 1e-7
+            inside = since <= np.mod(bearing[nxt[j]] - bearing[j], 2 * np.pi) + 1e-7
+            lo, hi = np.minimum(ranges[j], ranges[nxt[j]]), np.maximum(ranges[j], ranges[nxt[j]])
+            out |= pair[j] & inside & (r >= lo - SURFACE_TOLERANCE) & (r <= hi + SURFACE_TOLERANCE)
+    return out
+
+
+def unexplained(m: LineMap, faces: np.ndarray, scans) -> float:
+    """Largest distance to B_k from S_k's boundary where the laser saw no surface: away from the
+    true wall ``faces`` and not between hits on them (:func:`seen_between_hits`). The true walls
+    and the scans, not the map's own record of what it saw, tell which boundary needs closing."""
     pts = boundary_samples(m.detected)
-    pts = pts[~m.on_seen_surface(pts)]
-    return float(distance_to_segments(pts, np.vstack([m.lines, m.compensation])).max()) if len(pts) else 0.0
+    pts = pts[(distance_to_segments(pts, faces) >= SURFACE_TOLERANCE) & ~seen_between_hits(pts, scans, faces)]
+    return float(distance_to_segments(pts, m.compensation).max()) if len(pts) else 0.0
 
 
+# Boundary within this (m) of a true wall face, or of the hits on it, is the laser's view of the
+# wall (scan noise sigma 0.01 m).
+SURFACE_TOLERANCE = 0.03
 # dropped slivers are chains shorter than min_compensation_length between explained parts
 BOUND = MappingConfig().explain_distance + MappingConfig().min_compensation_length / 2 + 1e-6
 
 
 def test_a_doorway_gets_compensation_lines(room):
     m = LineMap()
-    m.update(synthetic_scan(room, (2.5, 2.0, 0.3), sigma=0.01, rng=np.random.default_rng(1)))
+    scan = synthetic_scan(room, (2.5, 2.0, 0.3), sigma=0.01, rng=np.random.default_rng(1))
+    m.update(scan)
     assert m.detected.area > 30  # the fan through the doorway reaches the 10 m range
-    assert unexplained(m) <= BOUND
+    assert unexplained(m, room, [scan]) <= BOUND
     b = m.compensation
     jambs = np.array([[2.0, 4.0], [3.0, 4.0]])
     assert distance_to_segments(jambs, b).max() < 0.05  # B starts at both door jambs
@@ -59,10 +95,11 @@ def test_a_doorway_gets_compensation_lines(room):
 
 def test_a_fully_seen_closed_room_needs_no_compensation():
     m = LineMap()
-    m.update(synthetic_scan(CLOSED_BOX, (2.0, 1.2, 0.0), sigma=0.01, rng=np.random.default_rng(2)))
+    scan = synthetic_scan(CLOSED_BOX, (2.0, 1.2, 0.0), sigma=0.01, rng=np.random.default_rng(2))
+    m.update(scan)
     assert len(m.lines) == 4
     assert segment_lengths(m.compensation).sum() < 0.05
-    assert unexplained(m) <= BOUND
+    assert unexplained(m, CLOSED_BOX, [scan]) <= BOUND
 
 
 def test_beyond_range_opening_is_closed_at_the_range(corridor_faces):
@@ -71,8 +108,9 @@ def test_beyond_range_opening_is_closed_at_the_range(corridor_faces):
     are too sparse for lines, and the boundary there is a seen surface, not B)."""
     origin = np.array([3.0, 1.0])
     m = LineMap()
-    m.update(synthetic_scan(corridor_faces, (*origin, 0.0), sigma=0.01, rng=np.random.default_rng(3)))
-    assert unexplained(m) <= BOUND
+    scan = synthetic_scan(corridor_faces, (*origin, 0.0), sigma=0.01, rng=np.random.default_rng(3))
+    m.update(scan)
+    assert unexplained(m, corridor_faces, [scan]) <= BOUND
     b = m.compensation
     ends = np.vstack([b[:, :2], b[:, 2:]])
     assert np.hypot(*(ends - origin).T).min() > 5.0
@@ -85,10 +123,11 @@ def test_beyond_range_opening_is_closed_at_the_range(corridor_faces):
 
 def test_compensation_closes_the_area_after_many_scans(room):
     rng = np.random.default_rng(4)
-    m = LineMap()
+    m, scans = LineMap(), []
     for x, y, yaw in [(1.0, 1.0, 0.0), (3.0, 2.0, 1.0), (5.0, 3.0, 2.0), (2.5, 3.6, -1.0), (0.5, 3.0, 0.5)]:
-        m.update(synthetic_scan(room, (x, y, yaw), sigma=0.01, rng=rng))
-        assert unexplained(m) <= BOUND
+        scans.append(synthetic_scan(room, (x, y, yaw), sigma=0.01, rng=rng))
+        m.update(scans[-1])
+        assert unexplained(m, room, scans) <= BOUND
 
 
 def test_compensation_cells_cut_b_into_short_pieces(room):

@@ -113,21 +113,36 @@ def test_max_lines_keeps_the_best_supported():
     assert ids.tolist() == [1]
 
 
-@pytest.mark.slow
-def test_map_size_stays_bounded_over_thousands_of_scans(steinman6):
-    """3,000 scans driving steinman6's corridors back and forth: lines and S_k's vertices level off."""
+def drive_back_and_forth(plan, scans):
+    """Line counts and S_k's vertex counts after each of ``scans`` scans taken driving the
+    corridors of ``plan`` (steinman6) back and forth, 88 poses a way, with pose noise 0.1 m."""
     from ffs_bullet.mapping.geometry import boundary_edges
 
-    faces = boundary_edges(steinman6.wall_area)[0]
+    faces = boundary_edges(plan.wall_area)[0]
     path = [(x, 1.1) for x in np.arange(1.0, 29.5, 0.5)] + [(29.7, y) for y in np.arange(1.5, 17.0, 0.5)]
     rng = np.random.default_rng(7)
     m = LineMap()
     lines, vertices = [], []
-    for k in range(3000):
+    for k in range(scans):
         x, y = path[k % len(path)] if (k // len(path)) % 2 == 0 else path[-1 - k % len(path)]
         pose = (x + rng.normal(0, 0.1), y + rng.normal(0, 0.1), rng.uniform(-math.pi, math.pi))
         m.update(synthetic_scan(faces, pose, sigma=0.01, rng=rng))
         lines.append(len(m.lines))
         vertices.append(shapely.get_num_coordinates(m.detected))
+    return lines, vertices
+
+
+def test_map_size_levels_off_after_one_round_trip(steinman6):
+    """400 scans: once the robot has been there and back (176 scans), more scans of the same walls
+    add no lines and S_k's vertices stay bounded (the slow test below runs 3,000)."""
+    lines, vertices = drive_back_and_forth(steinman6, 400)
+    assert max(lines[176:]) <= lines[175] + 3
+    assert max(vertices[176:]) <= 1.3 * max(vertices[:176]) + 64
+
+
+@pytest.mark.slow
+def test_map_size_stays_bounded_over_thousands_of_scans(steinman6):
+    """3,000 scans driving steinman6's corridors back and forth: lines and S_k's vertices level off."""
+    lines, vertices = drive_back_and_forth(steinman6, 3000)
     assert max(lines[500:]) <= lines[499] + 3
     assert max(vertices[500:]) <= 1.3 * max(vertices[:500]) + 64

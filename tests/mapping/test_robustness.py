@@ -23,6 +23,8 @@ def scan(ranges, hit, angles=ANGLES, origin=(1.0, 2.0, 0.3)):
 
 
 def check(m: LineMap):
+    """The map's pieces are well-formed, and its line of sight agrees with shapely's: a target is
+    visible exactly when the segment to it crosses no line of L_k."""
     assert m.detected.is_valid and m.detected.geom_type in ("Polygon", "MultiPolygon")
     assert m.lines.shape[1:] == (4,) and np.isfinite(m.lines).all()
     assert m.compensation.shape[1:] == (4,) and np.isfinite(m.compensation).all()
@@ -30,7 +32,11 @@ def check(m: LineMap):
     assert len(centres) == len(ids)
     c, lengths = m.compensation_cells(0.2)
     assert len(c) == len(lengths)
-    m.visible_from((1.0, 2.0), np.array([[0.0, 0.0], [3.0, 3.0]]))
+    p = np.array([1.0, 2.0])
+    targets = np.array([[0.0, 0.0], [3.0, 3.0], [1.0, 5.5], [-3.0, 2.0], [5.0, 2.1]])
+    walls = shapely.multilinestrings([[line[:2], line[2:]] for line in m.lines]) if len(m.lines) else None
+    expected = [walls is None or not shapely.LineString([p, t]).intersects(walls) for t in targets]
+    assert m.visible_from(p, targets).tolist() == expected
 
 
 def test_all_beams_at_max_range_see_a_disc_closed_by_compensation():
@@ -44,17 +50,48 @@ def test_all_beams_at_max_range_see_a_disc_closed_by_compensation():
     assert np.hypot(*(b[:, 2:] - b[:, :2]).T).sum() == pytest.approx(2 * math.pi * 10, rel=0.01)
 
 
-@pytest.mark.parametrize("ranges, hit", [
-    (np.zeros(360), np.ones(360)),  # everything touching the laser
-    (np.where(np.arange(360) == 7, 2.0, 10.0), np.arange(360) == 7),  # one hit
-    (np.full(360, 3.0), np.ones(360)),  # a circle of hits, repeated ranges
-    (np.where(np.arange(360) % 2, 10.0, 3.0), np.arange(360) % 2 == 0),  # every other beam lost
-])
-def test_degenerate_scans(ranges, hit):
+def two_discs(radius):
+    """The area (m^2) two scans from (1, 2) and (1.5, 2) see when every beam ends at ``radius``."""
+    return shapely.Point(1.0, 2.0).buffer(radius, 256).union(shapely.Point(1.5, 2.0).buffer(radius, 256)).area
+
+
+def test_a_laser_touching_everything_sees_nothing():
+    m = LineMap()
+    m.update(scan(np.zeros(360), np.ones(360)))
+    m.update(scan(np.zeros(360), np.ones(360), origin=(1.5, 2.0, 0.0)))
+    check(m)
+    assert m.detected.area < 1e-4 and len(m.lines) == 0 and len(m.compensation) == 0
+
+
+def test_a_single_hit_makes_no_line_and_the_rest_is_open():
+    one = np.arange(360) == 7
+    m = LineMap()
+    m.update(scan(np.where(one, 2.0, 10.0), one))
+    m.update(scan(np.where(one, 2.0, 10.0), one, origin=(1.5, 2.0, 0.0)))
+    check(m)
+    assert len(m.lines) == 0
+    assert 0.95 * two_discs(10.0) < m.detected.area <= 1.001 * two_discs(10.0)  # minus the beam's notch
+    ends = np.vstack([m.compensation[:, :2], m.compensation[:, 2:]])
+    assert np.hypot(*(ends - (1.0, 2.0)).T).max() > 9.9  # the range arc is open (B)
+
+
+@pytest.mark.parametrize("every_other_lost", [False, True])
+def test_a_circle_of_hits_is_a_closed_room(every_other_lost):
+    """A circle of hits 3 m around the laser (repeated ranges) is a seen surface all round, also
+    when every other return is lost (lost returns between hits are dropouts, not openings)."""
+    index = np.arange(360)
+    hit = index % 2 == 0 if every_other_lost else np.ones(360, bool)
+    ranges = np.where(hit, 3.0, 10.0)
     m = LineMap()
     m.update(scan(ranges, hit))
     m.update(scan(ranges, hit, origin=(1.5, 2.0, 0.0)))
     check(m)
+    assert m.detected.area == pytest.approx(two_discs(3.0), rel=0.01)
+    assert len(m.compensation) == 0
+    assert len(m.lines) > 8
+    for line in m.lines:  # each line runs along one of the two circles
+        mid = (line[:2] + line[2:]) / 2
+        assert min(abs(np.hypot(*(mid - o)) - 3.0) for o in ((1.0, 2.0), (1.5, 2.0))) < 0.1
 
 
 def test_repeated_and_non_finite_beams_and_few_beams():
@@ -62,9 +99,11 @@ def test_repeated_and_non_finite_beams_and_few_beams():
     m.update(scan([2.0] * 5, [True] * 5, angles=[0.1] * 5))  # one direction repeated
     m.update(scan([np.nan, 2.0, np.inf, 2.0], [True] * 4, angles=[0.0, 1.0, 2.0, np.nan]))
     m.update(scan([], [], angles=[]))
+    version = m.version
     m.update(scan(np.full(360, 5.0), np.ones(360), origin=(np.nan, 0.0, 0.0)))
     check(m)
-    assert m.version == 0 or m.detected.area < 50
+    assert m.version == version  # a scan from an unknown origin changes nothing
+    assert m.detected.area < 1e-4 and len(m.lines) == 0  # one usable beam direction sees no area
     with pytest.raises(InputError, match="scan"):
         m.update(scan([1.0, 2.0], [True], angles=[0.0, 1.0]))
 

@@ -190,7 +190,8 @@ class FFSController(Controller):
         f_b = attraction(b_centres, b_lengths / p.zeta_cell, here, g_hat, p.zeta_B, p.tau_B, b_min_distance)
         g = force_direction(f_b, f_c)
         self._last = {"here": here, "candidate": candidate, "g": g, "d_hat": d_hat}
-        info = {"d_hat": d_hat, "candidate_cells": int(len(candidate)), "discarded_cells": int(len(self.discarded))}
+        info = {"d_hat": d_hat, "gradient": [float(g_hat[0]), float(g_hat[1])], "candidate_cells": int(len(candidate)),
+                "discarded_cells": int(len(self.discarded))}
         mode, choices, floor = "force", candidate, 0.0
         if not len(candidate) and p.frontier_targets:  # every mapped candidate discarded: the frontiers are left
             mode, choices, floor = "frontier", b_centres, b_min_distance
