@@ -79,7 +79,7 @@ class Reader:
             return default
         return self.data[name]
 
-    def sub(self, name: str) -> "Reader":
+    def sub(self, name: str) -> Reader:
         return Reader(self.raw(name, required=True), self.source, self.child_key(name))
 
     def string(self, name: str, default: Any = ..., *, choices: Iterable[str] | None = None) -> str:

@@ -87,10 +87,10 @@ def run(args) -> dict:
                                      ("update", "detected_cells(0.2)", "visible_from(2000)", "compensation",
                                       "compensation_cells(0.2)")}
     for k, scan in enumerate(scans):
-        dt, _ = timed(lambda: m.update(scan))
+        dt, _ = timed(lambda scan=scan: m.update(scan))
         dc, (centres, _) = timed(lambda: m.detected_cells(CELL_M))
         targets = centres[rng.integers(0, len(centres), TARGETS)] if len(centres) else np.zeros((0, 2))
-        dv, _ = timed(lambda: m.visible_from(scan.origin[:2], targets))
+        dv, _ = timed(lambda scan=scan, targets=targets: m.visible_from(scan.origin[:2], targets))
         db, _ = timed(lambda: m.compensation)
         dbc, _ = timed(lambda: m.compensation_cells(CELL_M))
         if k >= WARMUP_SCANS:

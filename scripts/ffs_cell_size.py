@@ -55,7 +55,8 @@ def main() -> None:
         cells, ms = statistics.median(timer.cells), statistics.median(timer.ms)
         ok = sum(r.success for r in results) / len(results)
         cost = statistics.median(r.cost_indicator for r in results)
-        print(f"| {size:g} | {cells:.0f} | {ms:.2f} | {1000 * ms / max(cells, 1):.2f} | {100 * ok:.0f} % | {cost:.2f} |")
+        per_cell = 1000 * ms / max(cells, 1)
+        print(f"| {size:g} | {cells:.0f} | {ms:.2f} | {per_cell:.2f} | {100 * ok:.0f} % | {cost:.2f} |")
 
 
 if __name__ == "__main__":

@@ -80,7 +80,8 @@ def study(world: str, sources: list[str], seeds: range, cfg: RadioConfig = Radio
             print(f"{name} seed {seed:3d}: {kind:17s} {result.reason:14s} final {trials[-1]['final_xy']}", flush=True)
         total.update(counts)
         out["sources"][name] = {"local_maxima": len(maxima), "prominent_maxima": len(prominent),
-                                "chance_share": round(covered, 3), "chance_share_prominent": round(covered_prominent, 3),
+                                "chance_share": round(covered, 3),
+                                "chance_share_prominent": round(covered_prominent, 3),
                                 "counts": dict(counts), "reasons": dict(reasons), "trials": trials}
     n = sum(total.values())
     out["counts"] = dict(total)

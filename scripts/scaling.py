@@ -57,7 +57,7 @@ def main() -> None:
                     out = subprocess.run([sys.executable, "-c", ONE_TRIAL, str(world), controller, str(seed)],
                                          capture_output=True, text=True, check=True).stdout
                     runs.append(json.loads(out.strip().splitlines()[-1]))
-                med = lambda k: statistics.median(r[k] for r in runs if r[k] is not None)  # noqa: E731
+                med = lambda k, runs=runs: statistics.median(r[k] for r in runs if r[k] is not None)  # noqa: E731
                 rows.append({"length_m": BASE_LENGTH_M * factor, "controller": controller,
                              "success": sum(r["success"] for r in runs) / len(runs), "sim_time_s": med("sim_time_s"),
                              "wall_time_s": med("wall_time_s"), "decisions": med("steps"),

@@ -37,7 +37,8 @@ def _fmt(x: float) -> str:
 def format_table(rows: list[dict], vary: str) -> str:
     """A Markdown table: simulated means [95 % interval] next to the analytic costs (steps)."""
     lines = [
-        f"| {vary} | FFS sim [95 %] | FFS bound | FFS fail | GACRW sim [95 %] | GACRW analytic | eq. 29 as printed | GACRW fail |",
+        f"| {vary} | FFS sim [95 %] | FFS bound | FFS fail | GACRW sim [95 %] | GACRW analytic "
+        "| eq. 29 as printed | GACRW fail |",
         "|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
@@ -61,7 +62,8 @@ def plot(rows: list[dict], vary: str, path: Path) -> Path:
     ax.plot(x, [r["gacrw_analytic_paper"] for r in rows], "r:", label=r"$S_k^{GACRW}$, eq. 29 as printed")
     for algo, style in (("ffs", "bs"), ("gacrw", "ro")):
         mean = [r[f"{algo}_sim"] for r in rows]
-        err = [[m - r[f"{algo}_sim_lo"] for m, r in zip(mean, rows)], [r[f"{algo}_sim_hi"] - m for m, r in zip(mean, rows)]]
+        err = [[m - r[f"{algo}_sim_lo"] for m, r in zip(mean, rows)],
+               [r[f"{algo}_sim_hi"] - m for m, r in zip(mean, rows)]]
         ax.errorbar(x, mean, yerr=err, fmt=style, mfc="none", capsize=3,
                     label=f"simulation, {algo.upper()} (95 % CI)")
     ax.set_xlabel(LABELS[vary])

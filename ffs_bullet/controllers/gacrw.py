@@ -28,6 +28,7 @@ from .memory import RssMemory
 from .motion_history import motion_direction
 from .params import param
 
+
 @dataclass(frozen=True)
 class GACRWParams:
     sigma: float = param(math.pi / 2, 0.1, 2 * math.pi, scale="log",

@@ -23,8 +23,8 @@ def physics_replay_seconds(plan, start, left, right, settings: TrialSettings) ->
     """Wall time (s) to create a scene and step it through the given wheel commands (rad/s)."""
     t0 = time.perf_counter()
     with Scene(plan, start, settings.sim) as scene:
-        for l, r in zip(left, right):
-            scene.set_wheel_speeds(l, r)
+        for wl, wr in zip(left, right):
+            scene.set_wheel_speeds(wl, wr)
             scene.step()
     return time.perf_counter() - t0
 

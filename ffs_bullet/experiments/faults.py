@@ -63,7 +63,7 @@ class FaultSpec:
         base = FaultSpec()
         return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) != getattr(base, f.name)}
 
-    def start(self, scene, plan, rng: np.random.Generator, start, goal) -> "ActiveFaults":
+    def start(self, scene, plan, rng: np.random.Generator, start, goal) -> ActiveFaults:
         return ActiveFaults(self, scene, plan, rng, start, goal)
 
 

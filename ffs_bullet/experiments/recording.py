@@ -5,10 +5,10 @@ commanded ``v`` (m/s) and ``omega`` (rad/s) and wheel speeds ``wheel_left``/``wh
 (rad/s); per decision: ``decision_t``, the believed pose ``decision_x/y/yaw``, the commanded
 ``decision_heading`` (rad) and ``decision_step`` (m), the aim point ``decision_target`` (m; the
 decision's own position where ``decision_has_target`` is false), the ``decision_mode`` (string),
-the RSS mean and count ``decision_rss_mean`` (dBm, averaged as powers; -inf without a reading) / ``decision_rss_n``,
-and the scan's ``decision_scan_min`` (m). No array holds NaN, so equal runs compare equal. ``meta`` is a JSON string with the
-trial's specification, settings and result. Files are written atomically (temporary file,
-then rename), so a kill never leaves half a file.
+the RSS mean and count ``decision_rss_mean`` (dBm, averaged as powers; -inf without a reading)
+/ ``decision_rss_n``, and the scan's ``decision_scan_min`` (m). No array holds NaN, so equal runs
+compare equal. ``meta`` is a JSON string with the trial's specification, settings and result.
+Files are written atomically (temporary file, then rename), so a kill never leaves half a file.
 """
 
 from __future__ import annotations

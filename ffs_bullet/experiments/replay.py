@@ -55,7 +55,7 @@ def record(spec: TrialSpec, settings: TrialSettings = TrialSettings(), *, force:
     """Run ``spec`` and store it as a recording; refuses to overwrite unless ``force``."""
     path = Path(folder) / f"{trial_stem(spec)}.npz"
     if path.exists() and not force:
-        raise InputError(f"recording exists: pass --force to re-record it deliberately", source=str(path))
+        raise InputError("recording exists: pass --force to re-record it deliberately", source=str(path))
     result = run_with_outputs(spec, settings, path.parent, trajectory_path=path, extra_meta={"recording": True})
     path.with_suffix(".json").unlink(missing_ok=True)  # the summary lives in the recording's meta
     return result, path

@@ -29,9 +29,9 @@ PAPER = {
 PAPER["ffs-paper"] = PAPER["ffs"]  # the paper's rules alone: compared with the paper's FFS as well
 PAPER_TRIALS = 150
 BIN_WIDTH = 0.4
-TITLES = {"ffs": "Force field search", "ffs-paper": "Force field search, the paper's rules alone", "gacrw": "Gradient ascent with correlated random walks",
-          "tgs": "Theseus gradient search", "chemotaxis": "Chemotaxis", "ga": "Gradient ascent",
-          "oracle": "Oracle (geodesic path, knows the map)"}
+TITLES = {"ffs": "Force field search", "ffs-paper": "Force field search, the paper's rules alone",
+          "gacrw": "Gradient ascent with correlated random walks", "tgs": "Theseus gradient search",
+          "chemotaxis": "Chemotaxis", "ga": "Gradient ascent", "oracle": "Oracle (geodesic path, knows the map)"}
 
 
 def report(batch: Batch, run: BatchRun, folder: str | Path) -> dict:
@@ -111,7 +111,8 @@ def table_rows(figures: dict) -> list[dict]:
     for c, f in figures.items():
         paper = PAPER.get(c, {})
         out.append({"controller": c, "trials": f["trials"], "success_rate": f["success_rate"],
-                    "cost_indicator_median": f["cost_indicator_median"], "cost_indicator_mean": f["cost_indicator_mean"],
+                    "cost_indicator_median": f["cost_indicator_median"],
+                    "cost_indicator_mean": f["cost_indicator_mean"],
                     "share_1_5": f["share_1_5"], "paper_share_1_5": paper.get("share_1_5"),
                     "over_40": f["over_40"], "paper_over_40": paper.get("over_40"),
                     "failed": f["trials"] - f["successes"], "paper_failed": paper.get("failures"),
@@ -149,7 +150,8 @@ def markdown(summary: dict, table: list[dict]) -> str:
                      f"{pct(r['paper_share_1_5'])} | {count(r['over_40'], r['trials'])} | "
                      f"{count(r['paper_over_40'], pn)} | {count(r['failed'], r['trials'])} | "
                      f"{count(r['paper_failed'], pn)} |")
-    lines += ["", "| controller | source | success | median CI | in [1, 5] | above 40 |", "|---|---|---:|---:|---:|---:|"]
+    lines += ["", "| controller | source | success | median CI | in [1, 5] | above 40 |",
+              "|---|---|---:|---:|---:|---:|"]
     for c, f in summary["controllers"].items():
         for s, g in f.get("by_source", {}).items():
             lines.append(f"| {c} | {s} | {pct(g['success_rate'])} | {num(g['cost_indicator_median'])} | "

@@ -5,9 +5,10 @@ The loop runs at ``control_hz``. When the motion layer has finished a step the r
 decisions the laser scans at ``laser_hz`` for obstacle avoidance. Rays are cast only as far as
 their readers look: the motion layer (``OBSTACLE_SCAN_RANGE_M``) and, at decisions, the
 controller (``Controller.scan_reach``: the full laser range for FFS, none for the RSS-only
-searchers and the oracle); the returns within that distance are those of a full-range scan. The motion layer steers by the believed pose but measures the length it
-has driven by wheel odometry (taken as the simulator's motion: pose faults corrupt the pose
-estimate, not the odometry). The trial ends with
+searchers and the oracle); the returns within that distance are those of a full-range scan.
+The motion layer steers by the believed pose but measures the length it has driven by wheel
+odometry (taken as the simulator's motion: pose faults corrupt the pose estimate, not the
+odometry). The trial ends with
 ``reason`` = ``success`` (robot-source distance < 0.6096 m), ``travel_budget``,
 ``time_budget``, ``decision_budget``, ``stuck`` (``stuck_time`` s within ``stuck_radius`` of one
 spot) or a reason the controller gives (e.g. FFS's ``looping``). A failed trial whose controller

@@ -61,7 +61,7 @@ class RadioConfig:
                 check_number(value, None, f.name, low=low, high=high, integer=kind is int)
 
     @classmethod
-    def from_mapping(cls, mapping, source: str = "<radio>") -> "RadioConfig":
+    def from_mapping(cls, mapping, source: str = "<radio>") -> RadioConfig:
         """Settings from a YAML mapping (missing keys keep their defaults)."""
         if mapping is None:
             return cls()

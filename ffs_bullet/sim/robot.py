@@ -30,7 +30,7 @@ class RobotSpec:
     antenna_link: str = "antenna_link"
 
     @classmethod
-    def from_urdf(cls, path: str | Path = DEFAULT_URDF) -> "RobotSpec":
+    def from_urdf(cls, path: str | Path = DEFAULT_URDF) -> RobotSpec:
         path = Path(path)
         try:
             root = ET.parse(path).getroot()

@@ -126,7 +126,8 @@ class Scene:
         """Command wheel angular velocities (rad/s), clipped to the motor limit."""
         lim = self.config.wheel_max_speed
         self._motor_array(self.robot_id, self.wheel_joints, pybullet.VELOCITY_CONTROL,
-                          targetVelocities=[max(-lim, min(lim, left)), max(-lim, min(lim, right))], forces=self._torques)
+                          targetVelocities=[max(-lim, min(lim, left)), max(-lim, min(lim, right))],
+                          forces=self._torques)
 
     def set_wheel_friction(self, left: float, right: float) -> None:
         """Lateral friction coefficient of each wheel (for wheel-slip faults)."""
@@ -193,7 +194,7 @@ class Scene:
             self.client.disconnect()
             self.client = None
 
-    def __enter__(self) -> "Scene":
+    def __enter__(self) -> Scene:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -7,7 +7,8 @@ from ffs_bullet.controllers.ffs.planning import grid_path, heading_along
 
 def l_shape():
     """An L of free cells: a row y in [0, 3) for x in [0, 20), a column x in [17, 20) up to y = 20."""
-    return np.array([(i, j) for i in range(20) for j in range(3)] + [(i, j) for i in range(17, 20) for j in range(3, 20)])
+    return np.array([(i, j) for i in range(20) for j in range(3)]
+                    + [(i, j) for i in range(17, 20) for j in range(3, 20)])
 
 
 def test_path_goes_around_the_corner_with_the_fewest_moves():

@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 from ffs_bullet.experiments.files import atomic_write
-from ffs_bullet.experiments.recording import save_npz_atomic
 
 #: Overwrites one JSON file and one .npz over and over, each version self-consistent and large.
 WRITER = """

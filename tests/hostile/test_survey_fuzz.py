@@ -46,7 +46,7 @@ def test_mutated_survey(tmp_path, at, cut, insert):
 
 
 def test_binary_garbage_and_empty_files(tmp_path):
-    for i, data in enumerate([b"", b"\x00\x01\x02", b"\xff\xfe\xfa", "x_m,y_m\n".encode()]):
+    for i, data in enumerate([b"", b"\x00\x01\x02", b"\xff\xfe\xfa", b"x_m,y_m\n"]):
         path = tmp_path / f"g{i}.csv"
         path.write_bytes(data)
         with pytest.raises(InputError) as err:

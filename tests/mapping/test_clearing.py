@@ -11,7 +11,7 @@ import shapely
 
 from ffs_bullet.mapping import LineMap, MappingConfig, synthetic_scan
 from ffs_bullet.mapping.fusion import LineStore
-from ffs_bullet.mapping.geometry import boundary_edges, fit_moments, prefix_moments, segment_lengths
+from ffs_bullet.mapping.geometry import boundary_edges, fit_moments, prefix_moments
 from ffs_bullet.observation import LaserScan
 from ffs_bullet.world import load_world
 

@@ -133,7 +133,7 @@ def test_b_is_the_same_asked_after_every_scan_or_only_at_the_end(corridor_faces)
     every, once = LineMap(), LineMap()
     for s in scans:
         every.update(s)
-        every.compensation
+        _ = every.compensation  # computed after every scan, not only at the end
         once.update(s)
     assert np.array_equal(every.compensation, once.compensation)
     along_wall = np.column_stack([np.linspace(0.0, 19.0, 400), np.full(400, 1.98)])

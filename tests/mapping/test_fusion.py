@@ -88,7 +88,7 @@ def test_line_count_stays_bounded_over_a_long_sequence(room):
     rng = np.random.default_rng(3)
     m = LineMap()
     counts, vertices = [], []
-    for k in range(200):
+    for _ in range(200):
         pose = (rng.uniform(0.5, 5.5), rng.uniform(0.5, 3.5), rng.uniform(-math.pi, math.pi))
         scan = synthetic_scan(room, pose, sigma=0.01, rng=rng)
         believed = (pose[0] + rng.normal(0, 0.01), pose[1] + rng.normal(0, 0.01), pose[2] + rng.normal(0, 0.0035))

@@ -28,7 +28,8 @@ def test_a_turned_copy_keeps_areas_and_distances(turn_world, tmp_path):
     assert copy.wall_area.area == pytest.approx(plan.wall_area.area, rel=1e-9)
     for a, b in zip(plan.sources, copy.sources):
         assert a.name == b.name
-        assert copy.wall_area.distance(Point(b.position)) == pytest.approx(plan.wall_area.distance(Point(a.position)), abs=1e-9)
+        expected = plan.wall_area.distance(Point(a.position))
+        assert copy.wall_area.distance(Point(b.position)) == pytest.approx(expected, abs=1e-9)
     c, s = math.cos(math.radians(-121)), math.sin(math.radians(-121))
     x, y = plan.sources[0].position
     assert copy.sources[0].position == pytest.approx((c * x - s * y + 50, s * x + c * y - 20))

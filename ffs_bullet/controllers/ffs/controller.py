@@ -60,7 +60,8 @@ class FFSParams:
     eps_hat: float = param(-0.65, -0.95, -0.05, help="assumed lower bound of the multipath factor (eq. 3)")
     eta1: float = param(1.0, 0.2, 3.0, help="radius (m) of the RSS average behind d_hat (eq. 4)")
     eta2: float = param(1.0, 0.3, 3.0, help="radius (m) of the RSS gradient estimate (eq. 7)")
-    zeta_C: float = param(10.0, 0.1, 1000.0, scale="log", help="attraction of a candidate cell of side zeta_cell (eq. 8)")
+    zeta_C: float = param(10.0, 0.1, 1000.0, scale="log",
+                          help="attraction of a candidate cell of side zeta_cell (eq. 8)")
     zeta_B: float = param(100.0, 1.0, 10000.0, scale="log",
                           help="attraction of a compensation piece of length zeta_cell (eq. 11)")
     tau_C: float = param(0.5, 0.01, 1.0, help="gradient transfer parameter of candidate cells (eq. 9)")
@@ -77,8 +78,8 @@ class FFSParams:
     random_kick: bool = param(False, tunable=False, help="escape looping with random steps (the paper's kick)")
     kick_steps: int = param(3, 1, 20, integer=True, tunable=False, help="random steps of one kick")
     # Our additions (each off in PAPER_RULES).
-    commitment: float = param(10.0, 1.0, 1000.0, scale="log", help="keep the last motion target while its eq. 15 score is "
-                              "within this factor of the best (1: the paper's rule, re-chosen every step)")
+    commitment: float = param(10.0, 1.0, 1000.0, scale="log", help="keep the last motion target while its eq. 15 "
+                              "score is within this factor of the best (1: the paper's rule, re-chosen every step)")
     patience: int = param(4, 0, 100, integer=True, tunable=False,
                           help="decisions without getting 0.2 m closer to a target before it is given up "
                                "(0: never, the paper)")
@@ -336,7 +337,8 @@ class FFSController(Controller):
         centres, ids = self.map.detected_cells(self.params.cell_size)
         return {"lines": self.map.lines.copy(), "compensation": self.map.compensation.copy(),
                 "discarded": centres[in_sorted(ids, self.discarded)], "candidate": self._last["candidate"].copy(),
-                "force": self._last["g"].tolist(), "target": np.asarray(self._last.get("target", [np.nan] * 2)).tolist(),
+                "force": self._last["g"].tolist(),
+                "target": np.asarray(self._last.get("target", [np.nan] * 2)).tolist(),
                 "d_hat": self._last["d_hat"]}
 
 
