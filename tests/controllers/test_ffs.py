@@ -160,13 +160,18 @@ def test_ffs_paper_is_ffs_with_every_addition_off():
     assert make_controller("ffs-paper", {"commitment": 5}).params.commitment == 5.0
 
 
-def test_without_frontier_targets_an_empty_c_ends_the_search():
+def test_with_c_empty_ffs_heads_for_a_frontier_and_the_papers_rule_follows_g():
     # From (1, 1) weak RSS discards everything seen; the vertical leg, hidden by the corner, is
-    # behind compensation lines. ffs heads for a frontier, the paper's rule picks from C only.
+    # behind compensation lines. ffs picks a target on B; the paper picks x_m from C only, and
+    # with C empty the step follows G, the pull of B, toward the far end of the corridor.
     ffs, d = ffs_after_one_scan((1.0, 1.0, 0.0), -70.0, restart=False)
     assert not d.done and d.mode.startswith("frontier") and d.info["candidate_cells"] == 0
     paper = fresh("ffs-paper")
     d = paper.decide(at((1.0, 1.0, 0.0), -70.0))
+    assert d.mode == "force-direction" and d.target is None and not d.done
+    assert d.heading == math.atan2(*paper._last["g"][::-1]) and math.cos(d.heading) > 0.9
+    # with nothing to pull (no B either: the whole L seen from its corner) the paper's search ends
+    d = fresh("ffs-paper").decide(at((9.0, 1.0, 0.0), -70.0))
     assert d.done and d.reason == "all_discarded"
 
 

@@ -90,7 +90,8 @@ class FFSParams:
     compensation_floor_d_hat: bool = param(True, tunable=False, help="a piece of B pulls as if no nearer than d_hat "
                                            "(eq. 3: what it hides is that far at least; off: no nearer than a cell)")
     frontier_targets: bool = param(True, tunable=False, help="with every candidate cell discarded, pick the motion "
-                                   "target among B's pieces (off: eq. 15 picks from C only, and an empty C ends)")
+                                   "target among B's pieces (off: eq. 15 picks from C only; with C empty the step "
+                                   "follows G)")
     targets_with_room: bool = param(True, tunable=False, help="pick the motion target among the cells with room for "
                                     "the robot (its radius clear of the mapped lines; off: any cell of eq. 15)")
     plan_paths: bool = param(True, tunable=False, help="when a mapped wall hides the target, step along the shortest "
@@ -175,7 +176,9 @@ class FFSController(Controller):
     def _force_step(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float,
                     g_hat: np.ndarray) -> Decision | None:
         """Steps 3-5 of the module docstring: forces, motion target, heading; None when neither a
-        candidate cell nor (with ``frontier_targets``) a frontier is left.
+        candidate cell nor a frontier is left. With C empty, ``frontier_targets`` picks the target
+        among B's pieces; without it the step follows G itself (the paper picks x_m from C only
+        and says nothing of an empty C; G of eq. 14 is still defined by B's pull).
 
         Readings taken: each cell's pull is scaled by its measure in units of the paper's 2 ft
         survey cells (``zeta_cell``), and a cell of C pulls as if no nearer than one cell side: the
@@ -194,7 +197,13 @@ class FFSController(Controller):
         info = {"d_hat": d_hat, "gradient": [float(g_hat[0]), float(g_hat[1])], "candidate_cells": int(len(candidate)),
                 "discarded_cells": int(len(self.discarded))}
         mode, choices, floor = "force", candidate, 0.0
-        if not len(candidate) and p.frontier_targets:  # every mapped candidate discarded: the frontiers are left
+        if not len(candidate):  # every mapped candidate discarded: the frontiers are left
+            if not p.frontier_targets:
+                # eq. (15) has no cell to choose, but G (eq. 14) still points at what B hides
+                if not g.any():
+                    return None
+                return Decision(heading=math.atan2(g[1], g[0]), step_length=p.step_length, mode="force-direction",
+                                info=info)
             mode, choices, floor = "frontier", b_centres, b_min_distance
         target = self._choose_target(choices, here, g, floor, mode)
         if target is None:
