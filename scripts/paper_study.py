@@ -1,7 +1,8 @@
 """The paper's hallway study (section 4.2.2, Fig. 11) in full: steinman6, sources A, B and C,
-50 paired trials each for FFS, GACRW, TGS, chemotaxis and the oracle (750 trials), on 2 worker
-processes. Writes trials.jsonl, summary.json, histogram.png, table.md and table.csv into the
-output folder. Resumable: rerun the same command to finish an interrupted study.
+50 paired trials each for FFS, FFS with the paper's rules alone (ffs-paper), GACRW, TGS,
+chemotaxis and the oracle (900 trials), on 2 worker processes. Writes trials.jsonl,
+summary.json, histogram.png, table.md and table.csv into the output folder. Resumable: rerun
+the same command to finish an interrupted study.
 
     python scripts/paper_study.py [--out out/paper_study] [--workers 2] [--seed 2013]
 """
@@ -16,7 +17,7 @@ from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.batch import Batch, run_batch
 from ffs_bullet.experiments.study import write_study
 
-CONTROLLERS = ("ffs", "gacrw", "tgs", "chemotaxis", "oracle")
+CONTROLLERS = ("ffs", "ffs-paper", "gacrw", "tgs", "chemotaxis", "oracle")
 SOURCES = ("A", "B", "C")
 
 

@@ -37,7 +37,8 @@ NEAR_M = (0.5, 3.0)  # distances (m) of the cells the calibration is fitted on
 @dataclass(frozen=True)
 class SurveyCells:
     """One source's survey: cell positions ``xy`` (m, (n, 2)); readings (dBm) of cell i are
-    ``readings[start[i]:start[i] + count[i]]``; ``mean_dbm`` their mean."""
+    ``readings[start[i]:start[i] + count[i]]``; ``mean_dbm`` their mean, taken as powers (mW)
+    like every average of readings (:func:`ffs_bullet.observation.mean_dbm`)."""
 
     source: str
     xy: np.ndarray
@@ -173,8 +174,9 @@ def _group(xs, ys, sources, rss) -> dict[str, SurveyCells]:
         count = np.bincount(inverse, minlength=len(cells))
         readings = rss[sel][order]
         start = np.concatenate([[0], np.cumsum(count)[:-1]])
+        mean_mw = np.bincount(inverse, 10.0 ** (rss[sel] / 10.0), len(cells)) / count
         out[name] = SurveyCells(source=name, xy=cells, readings=readings, start=start, count=count,
-                                mean_dbm=np.bincount(inverse, rss[sel], len(cells)) / count)
+                                mean_dbm=10.0 * np.log10(mean_mw))
     return out
 
 

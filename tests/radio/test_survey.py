@@ -116,7 +116,8 @@ def test_column_order_is_free_and_blank_lines_are_skipped(tmp_path, steinman6):
     path = tmp_path / "order.csv"
     path.write_text("source,rss_dbm,y_m,x_m\n\nA,-50,1.0,5.0\nA,-52,1.0,5.0\n")
     cells = load_survey(path, steinman6)["A"]
-    assert cells.xy.tolist() == [[5.0, 1.0]] and cells.mean_dbm.tolist() == [-51.0]
+    assert cells.xy.tolist() == [[5.0, 1.0]]
+    assert cells.mean_dbm == pytest.approx([10 * np.log10((1e-5 + 10 ** -5.2) / 2)])  # a mean of powers
 
 
 def test_cell_spacing_is_the_paper_s():

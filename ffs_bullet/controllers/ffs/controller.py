@@ -8,7 +8,7 @@ Each decision, at the robot's position x_n:
    bound the distance to the source from below, d_hat (eq. 3);
 3. discard the cells of S_k closer than d_hat that the robot sees (no line of L_k between:
    eqs. 5-6, Fig. 4); the candidate area C is S_k without the discarded area D;
-4. estimate the RSS gradient over visited places within eta2 (eq. 7) and sum the attractions of
+4. estimate the RSS gradient at x_n over visited places within eta2 (eq. 7) and sum the attractions of
    the cells of C and of B, weighted by the gradient (eqs. 8-13), into the direction G (eq. 14);
 5. pick the motion target x_m from C (eq. 15) and step toward it (section 2.1.5): the motion
    layer goes around obstacles like a bug and the robot never tries to reach x_m itself. When
@@ -16,7 +16,8 @@ Each decision, at the robot's position x_n:
    area instead (the paper's "layout ... used in motion planning"), so a far target in another
    leg of the hallway is reached around the corners rather than by sliding along a wall.
    When C is empty but B is not (the map's candidates are all discarded and unexplored
-   frontiers remain), eq. (15) picks the target among the cells of B instead.
+   frontiers remain), eq. (15) picks the target among the cells of B instead (without
+   ``frontier_targets``, the step follows G).
 
 Failure modes the paper names are detected: looping between a few points (``looping``; the
 paper's random kick is an option) and a map with nothing left to search (``all_discarded``,
