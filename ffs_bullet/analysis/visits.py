@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .crw import rotate, sample_turning
 from ..vectors import unit
+from .crw import rotate, sample_turning
 from .escape import ANALYTIC_SEED, MAX_STEPS, escape_walks
 from .fields import FieldConfig, admissible_cells
 from .meeting import S0_COEFFICIENT, rays

@@ -46,7 +46,13 @@ def bearing_pairs(p: np.ndarray, bearings: np.ndarray, lines: np.ndarray):
 
     Returns the line and ray indices, and per pair the line's ``offset`` = cross(a - p, b - a)
     and direction ``e`` = b - a; the ray along unit ``d`` meets the line at distance
-    |offset| / |cross(e, d)| (m). Lines through ``p`` itself are ignored.
+    |offset| / |cross(e, d)| (m).
+
+    Reading taken: lines whose supporting line passes through ``p`` (|offset| below 1e-9 of
+    their length) are ignored. Seen from ``p`` such a line is edge-on: it covers no bearing and
+    could hide only targets exactly on its extension. And a line through the robot's centre
+    itself can only be a misplaced wall (the robot is never inside one); letting it block would
+    hide everything on its far side (docs/paper-readings.md).
     """
     a, b = lines[:, :2] - p, lines[:, 2:] - p
     e = b - a
