@@ -71,7 +71,7 @@ class TaskPool:
         self.worlds = worlds
         self.plans = {w: load_plan(w, "suite" if suite is not None else "world") for w in worlds}
         self.sources = None if source is None else _names(source, "source")
-        for w, plan in self.plans.items():
+        for plan in self.plans.values():
             for name in self.sources or ():
                 if name not in plan.source_names:
                     plan.source(name)  # raises: names the world, the source and the choices

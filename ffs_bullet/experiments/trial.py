@@ -9,9 +9,9 @@ their readers look: the motion layer (``OBSTACLE_SCAN_RANGE_M``) and, at decisio
 controller (``Controller.scan_reach``: the full laser range for FFS, none for the RSS-only
 searchers and the oracle); the returns within that distance are those of a full-range scan, and
 those the motion layer reads are the same bit for bit however far a scan goes (longer rays are
-cast in two legs, see :meth:`Lidar.scan`). The motion layer steers by the believed pose but measures the length it
-has driven by wheel odometry (taken as the simulator's motion: pose faults corrupt the pose
-estimate, not the odometry). The trial ends with
+cast in two legs, see :meth:`Lidar.scan`). The motion layer steers by the believed pose but
+measures the length it has driven by wheel odometry (taken as the simulator's motion: pose
+faults corrupt the pose estimate, not the odometry). The trial ends with
 ``reason`` = ``success`` (robot-source distance < 0.6096 m), ``travel_budget``,
 ``time_budget``, ``decision_budget``, ``stuck`` (``stuck_time`` s within ``stuck_radius`` of one
 spot) or a reason the controller gives (e.g. FFS's ``looping``). A failed trial whose controller
@@ -272,7 +272,7 @@ class TrialSession:
     def close(self) -> None:
         self.scene.close()
 
-    def __enter__(self) -> "TrialSession":
+    def __enter__(self) -> TrialSession:
         return self
 
     def __exit__(self, *exc) -> None:
