@@ -1,0 +1,32 @@
+"""Batches of paired trials, run in parallel and resumable.
+
+A :class:`Batch` is a plan: every controller runs trials ``0 .. trials-1`` of every source, and
+trial ``t`` of a source has the same start for every controller (the start depends only on
+seed, trial and source), so the controllers are compared pair by pair. The plan's results do
+not depend on the number of workers, the backend or the order in which trials finish.
+
+Guarantees of :func:`run_batch` in a folder ``DIR``:
+
+- ``DIR/batch.json`` holds the arguments that determine the results; a rerun in ``DIR`` with
+  other arguments is refused (an :class:`InputError` naming what differs).
+- ``DIR/trials.jsonl`` gets one JSON line per finished trial, appended by the parent process
+  only and flushed to disk (fsync) at once. A rerun skips the trials already there and runs
+  only the rest; a torn last line (the parent killed mid-write) is cut off first.
+- A trial that raises, or whose worker process dies, is retried once; if the retry fails too
+  it is recorded as an error row (``status: error``) with both messages, and the batch goes on.
+- A lock (``DIR/.lock``) keeps two batches from writing one folder at the same time.
+
+Backends: ``local`` runs worker processes of our own, one trial at a time each over a pipe, so
+that a worker that dies is tied to exactly the trial it was running and replaced; ``ray`` runs
+the same trials as Ray tasks (``pip install 'ffs-bullet[ray]'``; ``RAY_ADDRESS`` selects a
+cluster, else a local Ray instance with ``workers`` CPUs is started).
+"""
+
+from .plan import Batch, BatchRun
+from .run import BACKENDS, run_batch
+from .schedule import MAX_ATTEMPTS, schedule
+from .store import TrialStore, claim, finite
+from .tasks import guarded, run_one
+
+__all__ = ["BACKENDS", "MAX_ATTEMPTS", "Batch", "BatchRun", "TrialStore", "claim", "finite", "guarded", "run_batch",
+           "run_one", "schedule"]

@@ -1,0 +1,64 @@
+"""The plan of a batch: which paired trials it runs, and what one run of it did."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+from ...controllers import controller_class
+from ...errors import InputError
+from ..metrics import throughput
+from ..outputs import describe
+from ..trial import TrialSettings, TrialSpec
+
+
+@dataclass(frozen=True)
+class Batch:
+    """What a batch runs: ``trials`` paired trials per source for each controller, with
+    per-controller parameter overrides ``params`` ((controller, ((name, value), ...)), ...)."""
+
+    world: str
+    controllers: tuple[str, ...]
+    sources: tuple[str, ...]
+    trials: int
+    seed: int = 0
+    params: tuple[tuple[str, tuple], ...] = ()
+    settings: TrialSettings = field(default_factory=TrialSettings)
+
+    def __post_init__(self):
+        for name, items in (("--controllers", self.controllers), ("--sources", self.sources)):
+            if not items:
+                raise InputError("expected at least one name", key=name)
+            if len(set(items)) != len(items):
+                raise InputError(f"expected distinct names, got {', '.join(items)}", key=name)
+        for c in self.controllers:
+            controller_class(c)
+        if not (isinstance(self.trials, int) and self.trials >= 1):
+            raise InputError(f"expected a positive number of trials, got {self.trials}", key="--trials")
+        if not 0 <= self.seed < 2**63:
+            raise InputError(f"expected a non-negative integer, got {self.seed}", key="--seed")
+
+    def plan(self) -> list[TrialSpec]:
+        """Every trial, source by source, trial by trial, controller by controller."""
+        overrides = dict(self.params)
+        return [TrialSpec(world=self.world, source=s, controller=c, params=tuple(overrides.get(c, ())),
+                          seed=self.seed, trial=t)
+                for s in self.sources for t in range(self.trials) for c in self.controllers]
+
+    def identity(self) -> dict:
+        """Plain data of everything that determines the results (what ``batch.json`` holds)."""
+        return json.loads(json.dumps(describe(self), default=str))
+
+
+@dataclass
+class BatchRun:
+    """The rows of a batch in plan order, and what this run did (``elapsed_s`` wall time)."""
+
+    rows: list[dict]
+    computed: int
+    skipped: int
+    elapsed_s: float
+
+    @property
+    def trials_per_min(self) -> float | None:
+        return throughput(self.computed, self.elapsed_s)
