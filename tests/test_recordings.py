@@ -4,9 +4,9 @@ from pathlib import Path
 
 import pytest
 
-from ffs_bullet.experiments.replay import RECORDINGS_DIR, TOLERANCE, replay
+from ffs_bullet.experiments.replay import TOLERANCE, replay
 
-RECORDINGS = sorted(Path(RECORDINGS_DIR).glob("*.npz"))
+RECORDINGS = sorted((Path(__file__).parent / "recordings").glob("*.npz"))
 
 
 def test_there_are_recordings_for_every_shipped_world():

@@ -23,6 +23,7 @@ COMMANDS = {
     "record": "record",
     "tune": "tune",
     "bench": "bench",
+    "worlds": "worlds",
 }
 
 

@@ -1,4 +1,5 @@
-"""Recordings: write a trial into ``tests/recordings/`` and replay it against a tolerance."""
+"""Recordings: write a trial into a folder (the project's are in ``tests/recordings/``) and replay
+it against a tolerance."""
 
 from __future__ import annotations
 
@@ -7,13 +8,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import PROJECT_ROOT
+from .. import SOURCE_ROOT
 from ..errors import InputError
 from .outputs import run_with_outputs, trial_stem
 from .recording import TICK_FIELDS, load_trajectory
 from .trial import TrialSettings, TrialSpec
 
-RECORDINGS_DIR = PROJECT_ROOT / "tests" / "recordings"
+#: The project's recordings, inside a source checkout (None when the package is installed).
+RECORDINGS_DIR = SOURCE_ROOT / "tests" / "recordings" if SOURCE_ROOT else None
 #: Replay tolerance on poses, speeds and decisions (m, rad, m/s, rad/s). Replays on one machine
 #: are bit-identical; the tolerance absorbs last-bit differences of other CPUs' maths libraries.
 TOLERANCE = 1e-6
@@ -50,8 +52,7 @@ def _tuples(value):
     return tuple(_tuples(v) for v in value) if isinstance(value, list) else value
 
 
-def record(spec: TrialSpec, settings: TrialSettings = TrialSettings(), *, force: bool = False,
-           folder: Path = RECORDINGS_DIR):
+def record(spec: TrialSpec, settings: TrialSettings, folder: str | Path, *, force: bool = False):
     """Run ``spec`` and store it as a recording; refuses to overwrite unless ``force``."""
     path = Path(folder) / f"{trial_stem(spec)}.npz"
     if path.exists() and not force:

@@ -30,11 +30,12 @@ from pathlib import Path
 
 from ...config import Reader, did_you_mean, load_yaml
 from ...errors import InputError
+from ... import WORLDS_DIR
 from ...world import load_world, world_names
 from ..trial import Budget, TrialSpec
 
 #: The shipped scenario set.
-DEFAULT_SCENARIOS = Path(__file__).resolve().parents[3] / "worlds" / "scenarios" / "steinman6_office.yaml"
+DEFAULT_SCENARIOS = WORLDS_DIR / "scenarios" / "steinman6_office.yaml"
 STATISTICS = ("mean", "median")
 MAX_STARTS = 1000
 

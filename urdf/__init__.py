@@ -1,0 +1,1 @@
+"""The shipped robot descriptions, as the data package ``ffs_bullet.urdf``."""
