@@ -19,9 +19,15 @@ from .errors import InputError
 
 
 def did_you_mean(name: str, choices: Iterable[str]) -> str:
-    """A ``" (did you mean 'x'?)"`` hint for ``name``, or an empty string."""
-    close = difflib.get_close_matches(str(name), list(choices), n=1, cutoff=0.6)
-    return f" (did you mean '{close[0]}'?)" if close else ""
+    """A ``" (did you mean 'x'?)"`` hint for ``name``, or an empty string. Case is compared last:
+    a name that differs from a choice only in case (``tau_c``, ``tau_C``) gets that choice, and
+    other near misses are matched ignoring case."""
+    choices = [str(c) for c in choices]
+    by_case = {c.lower(): c for c in reversed(choices)}
+    text = str(name)
+    close = [by_case[text.lower()]] if text.lower() in by_case else \
+        [by_case[c] for c in difflib.get_close_matches(text.lower(), list(by_case), n=1, cutoff=0.6)]
+    return f" (did you mean '{close[0]}'?)" if close and close[0] != text else ""
 
 
 def load_yaml(path: str | Path) -> Any:

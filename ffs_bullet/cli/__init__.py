@@ -13,6 +13,7 @@ import importlib
 import sys
 
 from ..errors import InputError
+from .common import HelpFormatter
 
 #: Subcommand name -> module (relative to this package). The registry of commands.
 COMMANDS = {
@@ -31,7 +32,8 @@ class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line (no usage dump) with exit status 2."""
 
     def error(self, message: str) -> None:  # noqa: D401 - argparse API
-        raise InputError(message, source=self.prog)
+        command = self.prog.removeprefix("ffs-bullet").strip()  # main() prints the "ffs-bullet: " prefix
+        raise InputError(message, source=command or None)
 
 
 def _available_commands() -> dict[str, object]:
@@ -52,7 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"ffs-bullet {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, module in _available_commands().items():
-        p = sub.add_parser(name, help=module.HELP, description=module.HELP)
+        p = sub.add_parser(name, help=module.HELP, description=module.HELP, formatter_class=HelpFormatter)
         module.add_arguments(p)
         p.set_defaults(_run=module.run)
     return parser

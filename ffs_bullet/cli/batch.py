@@ -3,56 +3,52 @@ Fig. 11 histogram and tables written into the output folder."""
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
-from ..config import load_yaml
+from ..config import did_you_mean, load_yaml
 from ..controllers import controller_class
 from ..errors import InputError
 from ..experiments.batch import Batch, run_batch
+from ..experiments.files import output_dir
 from ..experiments.options import add_trial_options, check_seed, controller_params, settings_from_args
 from ..experiments.study import write_study
 from ..world import load_world
-from .common import emit_json, parse_names
+from .common import add_controller, add_json, add_out, add_source, add_workers, add_world, emit_json, parse_names, \
+    sources_of
 
 HELP = "run paired trials of several controllers in parallel (resumable) and summarise them"
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--world", default="steinman6", help="world name or YAML path (default steinman6)")
-    p.add_argument("--controllers", default="ffs,gacrw,tgs,chemotaxis,oracle",
-                   help="comma-separated controller names (default ffs,gacrw,tgs,chemotaxis,oracle)")
-    p.add_argument("--sources", help="comma-separated source names (default: every source of the world)")
-    p.add_argument("--trials", type=int, default=50, help="trials per source and controller (default 50)")
-    p.add_argument("--seed", type=int, default=0, help="random seed of the whole batch (default 0)")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
-                   help="parallel worker processes or Ray tasks in flight (default: the CPU count)")
+    add_world(p)
+    add_controller(p, several=True)
+    add_source(p)
+    p.add_argument("--trials", type=int, default=50, help="trials per source and controller")
+    p.add_argument("--seed", type=int, default=0, help="random seed of the whole batch")
+    add_workers(p, "parallel worker processes or Ray tasks in flight")
     p.add_argument("--backend", choices=("local", "ray"), default="local",
-                   help="local worker processes or Ray tasks (pip install 'ffs-bullet[ray]'; default local)")
-    p.add_argument("--out", default="out/batch", help="output folder; rerun with the same arguments to resume "
-                                                      "(default out/batch)")
+                   help="local worker processes or Ray tasks (pip install 'ffs-bullet[ray]')")
+    add_out(p, "out/batch", "output folder (trials.jsonl, summary.json, tables, histogram); rerun with the same "
+                            "arguments to resume, or with more --trials to extend")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
-    p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    add_json(p)
     add_trial_options(p)
 
 
 def run(args) -> int:
     plan = load_world(args.world)
-    sources = parse_names(args.sources, "--sources") if args.sources else list(plan.source_names)
-    for s in sources:
-        plan.source(s)
+    sources = sources_of(plan, args.source)
     controllers = parse_names(args.controllers, "--controllers")
     batch = Batch(world=args.world, controllers=tuple(controllers), sources=tuple(sources), trials=args.trials,
                   seed=check_seed(args.seed), params=batch_params(controllers, args.params, args.param),
                   settings=settings_from_args(args))
-    result = run_batch(batch, args.out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
-    summary = write_study(args.out, batch, result)
+    out = output_dir(args.out)
+    result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
+    summary = write_study(out, batch, result)
     if args.json:
         emit_json(summary)
         return 0
-    print(Path(args.out, "table.md").read_text().rstrip())
+    print((out / "table.md").read_text().rstrip())
     rate = summary["trials_per_min"]
-    print(f"{summary['computed']} trials run, {summary['skipped']} resumed from {args.out}/trials.jsonl"
+    print(f"{summary['computed']} trials run, {summary['skipped']} resumed from {out}/trials.jsonl"
           + (f", {rate:.1f} trials/min" if rate else ""))
     return 0
 
@@ -77,8 +73,9 @@ def batch_params(controllers: list[str], params_file: str | None, overrides: lis
             continue
         takers = [c for c in controllers if bare in controller_class(c).Params.__dataclass_fields__]
         if not takers or not sep:
+            known = sorted({n for c in controllers for n in controller_class(c).Params.__dataclass_fields__})
             raise InputError(f"expected [CONTROLLER.]NAME=VALUE naming a parameter of {', '.join(controllers)}, "
-                             f"got '{item}'", key="--param")
+                             f"got '{item}'{did_you_mean(bare, known) if sep else ''}", key="--param")
         for c in takers:
             own[c].append(item)
     out = []

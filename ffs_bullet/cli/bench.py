@@ -6,17 +6,18 @@ import tempfile
 
 from ..experiments.bench import batch_throughput, closed_loop_vs_physics, lidar_scan_ms, peak_rss_mb
 from ..experiments.options import add_trial_options, settings_from_args
-from .common import emit_json, parse_names
+from ..world import load_world
+from .common import add_json, add_source, add_workers, add_world, emit_json, sources_of
 
 HELP = "print speed figures: real-time factors, overhead, laser, radio, FFS decisions, throughput, memory"
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--world", default="steinman6", help="world for the figures (default steinman6)")
-    p.add_argument("--sources", default="A,B,C", help="sources whose trials are timed (default A,B,C)")
-    p.add_argument("--seeds", type=int, default=2, help="seeded trials per source (default 2)")
-    p.add_argument("--workers", type=int, default=2, help="worker processes for the throughput figure (default 2)")
-    p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    add_world(p)
+    add_source(p, default="all")
+    p.add_argument("--seeds", type=int, default=2, help="seeded trials per source")
+    add_workers(p, "worker processes for the throughput figure")
+    add_json(p)
     add_trial_options(p)
 
 
@@ -24,7 +25,7 @@ def run(args) -> int:
     from ..radio import rss_points_per_second
 
     settings = settings_from_args(args)
-    sources = parse_names(args.sources, "--sources")
+    sources = sources_of(load_world(args.world), args.source)
     seeds = range(max(1, args.seeds))
     figures = {"world": args.world, "physics_hz": settings.sim.physics_hz, "control_hz": settings.sim.control_hz}
     ffs = closed_loop_vs_physics(args.world, "ffs", sources, seeds, settings)

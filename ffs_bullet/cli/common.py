@@ -1,13 +1,90 @@
-"""Small helpers shared by the subcommands: JSON output and common argument types."""
+"""Small helpers shared by the subcommands: the options every command spells the same way,
+JSON output and common argument types."""
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
+import os
 import sys
 from typing import Any
 
 from ..errors import InputError
+
+DEFAULT_WORLD = "steinman6"
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """Help that shows every default: an option whose help does not state its default gets
+    ``(default: X)``; an option without one (None) says in its help what happens instead."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "default" in text or not action.option_strings or action.default is None or action.default is False \
+                or action.default == argparse.SUPPRESS:
+            return text
+        return f"{text} (default: %(default)s)"
+
+
+def add_world(p, default: str = DEFAULT_WORLD) -> None:
+    from ..world import world_names
+
+    p.add_argument("--world", default=default, metavar="NAME|YAML",
+                   help=f"a shipped world ({', '.join(world_names())}; see `ffs-bullet worlds`) or a world YAML file")
+
+
+def controller_choices() -> str:
+    from ..controllers import controller_names
+
+    return f"{', '.join(controller_names())}, or package.module:Class (see docs/controllers.md)"
+
+
+def add_controller(p, *, several: bool = False) -> None:
+    from ..experiments.options import default_controller
+
+    if several:
+        p.add_argument("--controllers", "--controller", dest="controllers", metavar="NAMES",
+                       default="ffs,gacrw,tgs,chemotaxis,oracle",
+                       help=f"comma-separated controllers: {controller_choices()}")
+    else:
+        p.add_argument("--controller", metavar="NAME", default=default_controller(),
+                       help=f"controller: {controller_choices()}")
+
+
+def add_source(p, default: str | None = None) -> None:
+    help_text = "source name, or comma-separated names, or 'all'"
+    if default is None:
+        help_text += " (default: the world's first source)"
+    p.add_argument("--source", "--sources", dest="source", metavar="NAMES", default=default, help=help_text)
+
+
+def sources_of(plan, text: str | None) -> list[str]:
+    """The source names ``--source`` selects in ``plan`` (checked): a name, a comma-separated
+    list or ``all``; None means the world's first source."""
+    if text is None:
+        return [plan.source_names[0]]
+    if text.strip() == "all" and "all" not in plan.source_names:
+        return list(plan.source_names)
+    names = parse_names(text, "--source")
+    if len(set(names)) != len(names):
+        raise InputError(f"expected distinct names, got {text}", key="--source")
+    for name in names:
+        plan.source(name)
+    return names
+
+
+def add_out(p, default: str | None, what: str = "output folder") -> None:
+    p.add_argument("--out", metavar="DIR", default=default, help=what)
+
+
+def add_workers(p, what: str = "parallel worker processes") -> None:
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help=f"{what} (default: the CPU count, "
+                                                                             f"{os.cpu_count() or 1} here)")
+
+
+def add_json(p) -> None:
+    p.add_argument("--json", action="store_true", help="print one JSON object as the last line of stdout")
 
 
 def _clean(value: Any) -> Any:

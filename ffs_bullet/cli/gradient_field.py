@@ -7,24 +7,26 @@ import argparse
 from ..analysis.crw import SIGMA
 from ..analysis.report import format_table, write_outputs
 from ..analysis.study import SweepConfig, run_sweep
-from .common import emit_json, parse_values
+from ..experiments.files import output_dir
+from .common import add_json, add_out, add_workers, emit_json, parse_values
 
 HELP = "gradient fields (N, m, k): analytic FFS/GACRW costs and their simulation (Figs. 8 and 9)"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--vary", required=True, choices=("m", "k"), help="parameter swept on the x axis")
-    parser.add_argument("--values", default="2,3,4,5,6,7,8,9,10", help="comma-separated integer values of --vary")
+    parser.add_argument("--values", default="2,3,4,5,6,7,8,9,10", help="comma-separated integer values of --vary "
+                                                                       "(default 2,...,10)")
     parser.add_argument("--N", type=int, default=100, help="searching-space size in steps (default 100)")
     parser.add_argument("--m", type=int, default=10, help="local basin size in steps when --vary k (default 10)")
     parser.add_argument("--k", type=int, default=15, help="number of local basins when --vary m (default 15)")
     parser.add_argument("--trials", type=int, default=500, help="trials per point (default 500)")
     parser.add_argument("--seed", type=int, default=0, help="master seed (default 0)")
-    parser.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    add_workers(parser)
     parser.add_argument("--max-steps", type=int, default=None, help="step budget per trial (default 30 N)")
     parser.add_argument("--sigma", type=float, default=SIGMA, help="GACRW turning-angle spread in rad (default pi/2)")
-    parser.add_argument("--out", required=True, help="directory for the CSV and PNG")
-    parser.add_argument("--json", action="store_true", help="print the table as one JSON line last")
+    add_out(parser, "out/gradient-field", "output folder for the table (CSV) and the figure (PNG)")
+    add_json(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -40,8 +42,9 @@ def run(args: argparse.Namespace) -> int:
         max_steps=args.max_steps,
         sigma=args.sigma,
     )
+    out = output_dir(args.out)
     rows = run_sweep(sweep, progress=True)
-    csv_path, png_path = write_outputs(rows, sweep.vary, args.out)
+    csv_path, png_path = write_outputs(rows, sweep.vary, out)
     print(format_table(rows, sweep.vary))
     print(f"wrote {csv_path} and {png_path}")
     if args.json:

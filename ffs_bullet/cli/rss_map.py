@@ -1,28 +1,27 @@
-"""``ffs-bullet rss-map``: the 1 m-averaged RSS map of a world, its realism statistics, and
-survey files written from the model."""
+"""``ffs-bullet rss-map``: the 1 m-averaged RSS map of a world's sources, their realism statistics,
+and survey files written from the model, into the ``--out`` folder."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ..config import load_yaml
-from ..errors import InputError
+from ..experiments.files import output_dir
+from ..experiments.options import check_seed
 from ..world import load_world
-from .common import emit_json, parse_names
+from .common import add_json, add_out, add_source, add_world, emit_json, sources_of
 
 HELP = "RSS contour map (paper Fig. 1), realism statistics and model surveys of a world's sources"
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--world", default="steinman6", help="world name or YAML path (default steinman6)")
-    p.add_argument("--source", help="source name(s), comma-separated (default: all of the world's)")
-    p.add_argument("--out", metavar="PNG", help="write the map here (several sources: NAME_<source>.png); "
-                                                "default rss-<world>.png when neither --stats nor --survey-out")
+    add_world(p)
+    add_source(p)
+    add_out(p, "out/rss-map", "output folder: a map rss_<world>_<source>.png per source, and the survey")
     p.add_argument("--stats", action="store_true", help="print the realism statistics")
-    p.add_argument("--survey-out", metavar="CSV", help="write a survey from the model (0.6096 m cells)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the survey's measurement noise (default 0)")
-    p.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings")
-    p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    p.add_argument("--write-survey", action="store_true",
+                   help="also write survey_<world>.csv from the model (0.6096 m cells), usable as --survey FILE")
+    p.add_argument("--seed", type=int, default=0, help="seed of the survey's measurement noise")
+    p.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings (default: the model's own)")
+    add_json(p)
 
 
 def run(args) -> int:
@@ -30,32 +29,26 @@ def run(args) -> int:
     from ..radio.rssmap import rss_report
     from ..radio.survey import model_survey, write_survey
 
-    if args.seed < 0:
-        raise InputError(f"expected a non-negative integer, got {args.seed}", key="--seed")
+    seed = check_seed(args.seed)
     plan = load_world(args.world)
-    names = parse_names(args.source, "--source") if args.source else list(plan.source_names)
-    sources = [plan.source(n) for n in names]
+    sources = [plan.source(n) for n in sources_of(plan, args.source)]
     cfg = RadioConfig.from_mapping(load_yaml(args.radio), source=args.radio) if args.radio else RadioConfig()
-    out = args.out or (None if args.stats or args.survey_out else f"rss-{plan.name}.png")
+    out = output_dir(args.out)
     reports = {}
-    for src in sources if out or args.stats else ():
-        png = None
-        if out:
-            png = Path(out) if len(sources) == 1 else Path(out).with_name(f"{Path(out).stem}_{src.name}.png")
-        reports[src.name] = report = rss_report(plan, src, cfg, png)
+    for src in sources:
+        reports[src.name] = report = rss_report(plan, src, cfg, out / f"rss_{plan.name}_{src.name}.png")
         if args.stats:
             _print_stats(plan.name, src.name, report)
-        if png:
-            print(f"map: {report['map']}")
+        print(f"map: {report['map']}")
     result = {"world": plan.name}
-    if args.survey_out:
-        result["survey"] = str(write_survey(args.survey_out, model_survey(plan, sources, cfg, args.seed)))
+    if args.write_survey:
+        result["survey"] = str(write_survey(out / f"survey_{plan.name}.csv", model_survey(plan, sources, cfg, seed)))
         print(f"survey: {result['survey']}")
     for report in reports.values():
         report.pop("local_maxima_xy")
     if len(sources) == 1:
-        result.update(source=sources[0].name, **reports.get(sources[0].name, {}))
-    elif reports:
+        result.update(source=sources[0].name, **reports[sources[0].name])
+    else:
         result["sources"] = reports
     if args.json:
         emit_json(result)

@@ -3,40 +3,45 @@ a grid sweep), resumable and shareable by several processes, with a held-out eva
 
 from __future__ import annotations
 
-import os
 from dataclasses import replace
 
 from ..errors import InputError
-from ..experiments.options import check_seed, default_controller, settings_from_args
+from ..experiments.files import output_dir
+from ..experiments.options import check_seed, settings_from_args
 from ..experiments.tuning.scenarios import DEFAULT_SCENARIOS, load_scenarios
 from ..experiments.tuning.space import load_space, parse_grid
-from .common import emit_json
+from ..sim.scene import SimConfig
+from ..world import world_names
+from .common import add_controller, add_json, add_workers, emit_json
 
 HELP = "tune a controller's parameters over a scenario set (Optuna TPE or a grid; resumable, parallel)"
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--controller", help="controller to tune (default: ffs if available, else oracle)")
+    add_controller(p)
     p.add_argument("--scenarios", default=str(DEFAULT_SCENARIOS), metavar="FILE",
                    help="scenario set YAML: worlds, sources, starts, tuning/held-out split, objective "
-                        "(default: worlds/scenarios/steinman6_office.yaml)")
-    p.add_argument("--trials", type=int, help="evaluations in the study (default 60; a grid runs its points)")
-    p.add_argument("--space", metavar="FILE", help="YAML that narrows the search space (tune, ranges, fixed)")
+                        "(default: the shipped steinman6_office set); its worlds are shipped names (%s) or "
+                        "YAML paths" % ", ".join(world_names()))
+    p.add_argument("--trials", type=int, help="evaluations in the study (default: 60; a grid runs its points)")
+    p.add_argument("--space", metavar="FILE", help="YAML that narrows the search space (tune, ranges, fixed; default: every "
+                                                   "tunable parameter over its declared range)")
     p.add_argument("--grid", metavar="P=A:B:N[,P2=A:B:N]",
-                   help="sweep one or two parameters over N values from A to B (on their scale) instead of TPE")
-    p.add_argument("--seed", type=int, default=0, help="seed of the trials' starts and of the sampler (default 0)")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
-                   help="parallel trial workers (processes or Ray tasks; default: the CPU count)")
+                   help="sweep one or two parameters over N values from A to B (on their scale) instead of TPE "
+                        "(default: TPE)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the trials' starts and of the sampler")
+    add_workers(p, "parallel trial workers (processes or Ray tasks)")
     p.add_argument("--backend", choices=("local", "ray"), default="local",
-                   help="local worker processes or Ray tasks (pip install 'ffs-bullet[ray]'; default local)")
-    p.add_argument("--study", default="out/tune", metavar="DIR",
-                   help="study folder (SQLite study, trial rows, outputs); rerun to resume (default out/tune)")
+                   help="local worker processes or Ray tasks (pip install 'ffs-bullet[ray]')")
+    p.add_argument("--out", "--study", dest="out", default="out/tune", metavar="DIR",
+                   help="output folder, which is also the resumable study store (SQLite study, trial rows; "
+                        "--study is another name for it): rerun to resume; best parameters, report and figures")
     p.add_argument("--no-progress", action="store_true", help="no progress lines on stderr")
-    p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
-    p.add_argument("--physics-hz", type=int, help="physics rate (Hz)")
-    p.add_argument("--control-hz", type=int, help="control rate (Hz)")
-    p.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings")
-    p.add_argument("--faults", metavar="FILE", help="YAML file of faults to inject in every trial")
+    add_json(p)
+    p.add_argument("--physics-hz", type=int, help=f"physics rate (Hz, default {SimConfig.physics_hz})")
+    p.add_argument("--control-hz", type=int, help=f"control rate (Hz, default {SimConfig.control_hz})")
+    p.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings (default: the model's own)")
+    p.add_argument("--faults", metavar="FILE", help="YAML file of faults to inject in every trial (default: none)")
     p.add_argument("--fault", action="append", metavar="NAME=VALUE", help="set one fault (repeatable)")
 
 
@@ -45,7 +50,7 @@ def run(args) -> int:
     from ..experiments.tuning.runner import Tuning, require_optuna, run_tuning
 
     require_optuna()
-    controller = args.controller or default_controller()
+    controller = args.controller
     scenarios = load_scenarios(args.scenarios)
     space = load_space(controller, args.space)
     grid = parse_grid(args.grid, space) if args.grid else ()
@@ -57,9 +62,10 @@ def run(args) -> int:
     if grid and args.trials is not None:
         raise InputError("a grid runs one evaluation per point; leave --trials out", key="--trials")
     trials = len(tuning.grid_points()) if grid else (60 if args.trials is None else args.trials)
-    evaluated = run_tuning(tuning, args.study, trials, workers=args.workers, backend=args.backend,
+    out = output_dir(args.out)
+    evaluated = run_tuning(tuning, out, trials, workers=args.workers, backend=args.backend,
                            progress=not args.no_progress)
-    summary = write_report(tuning, args.study, evaluated, trials)
+    summary = write_report(tuning, out, evaluated, trials)
     if args.json:
         emit_json(summary)
         return 0
@@ -69,6 +75,6 @@ def run(args) -> int:
     if summary["heldout_best"] is not None:
         print(f"held-out: tuned {summary['heldout_best']:.3f}, defaults {summary['heldout_default']:.3f}")
     print(f"objective: {summary['objective']}")
-    print(f"best parameters: {args.study}/best_params.yaml; {summary['trials_run']} trials run in "
+    print(f"best parameters: {out}/best_params.yaml; {summary['trials_run']} trials run in "
           f"{summary['elapsed_s']:.0f} s")
     return 0

@@ -1,10 +1,14 @@
-"""Atomic file writes: a kill leaves either the old file or the new one, never half of one."""
+"""Atomic file writes (a kill leaves either the old file or the new one, never half of one) and
+output folders checked before any work."""
 
 from __future__ import annotations
 
 import os
 import secrets
+import tempfile
 from pathlib import Path
+
+from ..errors import InputError
 
 
 def atomic_write(path: str | Path, data: str | bytes) -> Path:
@@ -25,4 +29,24 @@ def atomic_write(path: str | Path, data: str | bytes) -> Path:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+    return path
+
+
+def output_dir(path: str | Path, key: str = "--out") -> Path:
+    """``path`` as a folder that exists and takes files (created if need be), checked before any
+    work; an :class:`InputError` naming the option and the path if it cannot be."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError("is a file: expected a folder (or a path to create one)", source=str(path), key=key)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".write-test-", dir=path)
+    except (FileExistsError, NotADirectoryError):
+        raise InputError("lies under a file: expected a folder (or a path to create one)", source=str(path),
+                         key=key) from None
+    except OSError as exc:
+        raise InputError(f"cannot write here ({exc.strerror or type(exc).__name__}): expected a writable folder",
+                         source=str(path), key=key) from None
+    os.close(fd)
+    os.unlink(probe)
     return path

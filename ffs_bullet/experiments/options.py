@@ -19,11 +19,13 @@ def default_controller() -> str:
 
 def add_trial_options(parser: argparse.ArgumentParser) -> None:
     """Options every trial-running command shares."""
-    parser.add_argument("--params", metavar="FILE", help="YAML file of controller parameters")
+    parser.add_argument("--params", metavar="FILE",
+                        help="YAML file of controller parameters (default: the controller's own defaults)")
     parser.add_argument("--param", action="append", metavar="NAME=VALUE", help="override one parameter (repeatable)")
-    parser.add_argument("--survey", metavar="FILE", help="drive the RSS from a survey CSV instead of the model")
-    parser.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings")
-    parser.add_argument("--faults", metavar="FILE", help="YAML file of faults to inject")
+    parser.add_argument("--survey", metavar="FILE",
+                        help="drive the RSS from a survey CSV instead of the model (default: the model)")
+    parser.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings (default: the model's own)")
+    parser.add_argument("--faults", metavar="FILE", help="YAML file of faults to inject (default: none)")
     parser.add_argument("--fault", action="append", metavar="NAME=VALUE", help="set one fault (repeatable)")
     parser.add_argument("--physics-hz", type=int, help=f"physics rate (Hz, default {SimConfig.physics_hz})")
     parser.add_argument("--control-hz", type=int, help=f"control rate (Hz, default {SimConfig.control_hz})")

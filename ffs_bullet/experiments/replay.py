@@ -52,11 +52,21 @@ def _tuples(value):
     return tuple(_tuples(v) for v in value) if isinstance(value, list) else value
 
 
-def record(spec: TrialSpec, settings: TrialSettings, folder: str | Path, *, force: bool = False):
-    """Run ``spec`` and store it as a recording; refuses to overwrite unless ``force``."""
-    path = Path(folder) / f"{trial_stem(spec)}.npz"
+def recording_path(spec: TrialSpec, folder: str | Path) -> Path:
+    """Where :func:`record` writes ``spec``'s recording in ``folder``."""
+    return Path(folder) / f"{trial_stem(spec)}.npz"
+
+
+def check_new(path: Path, force: bool) -> None:
+    """Refuse to overwrite the recording at ``path`` unless ``force``."""
     if path.exists() and not force:
-        raise InputError(f"recording exists: pass --force to re-record it deliberately", source=str(path))
+        raise InputError("recording exists: pass --force to re-record it deliberately", source=str(path))
+
+
+def record(spec: TrialSpec, settings: TrialSettings, folder: str | Path, *, force: bool = False):
+    """Run ``spec`` and store it as a recording in ``folder``; refuses to overwrite unless ``force``."""
+    path = recording_path(spec, folder)
+    check_new(path, force)
     result = run_with_outputs(spec, settings, path.parent, trajectory_path=path, extra_meta={"recording": True})
     path.with_suffix(".json").unlink(missing_ok=True)  # the summary lives in the recording's meta
     return result, path

@@ -2,18 +2,14 @@
 
 from __future__ import annotations
 
-import contextlib
 import math
-import os
-import sys
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet
-from pybullet_utils.bullet_client import BulletClient
 
 from ..errors import InputError
 from ..world import FloorPlan
+from .bullet import BulletClient, c_output_silenced, pybullet
 from .robot import RobotSpec
 from .walls import wall_mesh
 
@@ -70,7 +66,7 @@ class Scene:
         self.plan = plan
         self.config = config
         self.robot = robot or RobotSpec.from_urdf()
-        with _c_stdout_silenced():
+        with c_output_silenced(1):  # PyBullet prints argv[0]= on connect
             self.client = BulletClient(connection_mode=pybullet.GUI if config.gui else pybullet.DIRECT)
         c = self.client
         # Bound once: BulletClient builds a new partial on every attribute access (hot path).
@@ -198,22 +194,3 @@ class Scene:
 
     def __exit__(self, *exc) -> None:
         self.close()
-
-
-@contextlib.contextmanager
-def _c_stdout_silenced():
-    """Silence C-level stdout (PyBullet prints ``argv[0]=`` on connect) so ``--json`` output stays clean."""
-    try:
-        fd = sys.stdout.fileno()
-    except (AttributeError, OSError, ValueError):  # stdout is not a real file (e.g. captured)
-        yield
-        return
-    sys.stdout.flush()
-    saved = os.dup(fd)
-    try:
-        with open(os.devnull, "wb") as null:
-            os.dup2(null.fileno(), fd)
-        yield
-    finally:
-        os.dup2(saved, fd)
-        os.close(saved)

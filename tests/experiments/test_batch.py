@@ -124,7 +124,8 @@ def test_a_dead_worker_is_that_trials_error_and_is_retried_once(tmp_path, monkey
 def test_sigkill_at_a_random_moment_then_rerun_ends_with_the_uninterrupted_figures(tmp_path):
     def command(out):
         return [sys.executable, "-c", "import sys; from ffs_bullet.cli import main; sys.exit(main())", "batch",
-                "--world", "corridor", "--controllers", "oracle", "--trials", "6", "--seed", "5", "--workers", "2",
+                "--world", "corridor", "--sources", "A,B", "--controllers", "oracle", "--trials", "6", "--seed", "5",
+                "--workers", "2",
                 "--out", str(out), "--json", "--no-progress"]
 
     def figures_of(stdout):
