@@ -15,6 +15,9 @@ World names resolve to ``worlds/<name>.yaml`` (the registry of worlds); a path i
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import json
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -118,6 +121,14 @@ class FloorPlan:
     def bounds(self) -> tuple[float, float, float, float]:
         """(min_x, min_y, max_x, max_y) of the walls' footprints (m)."""
         return tuple(self.wall_area.bounds)
+
+    @cached_property
+    def fingerprint(self) -> str:
+        """A hash of what determines trials in this world (walls, sources, start rule), not of its
+        file's path, name, description or layout: the same plan read from anywhere hashes alike."""
+        content = json.dumps([[dataclasses.astuple(w) for w in self.walls], [dataclasses.astuple(s) for s in self.sources],
+                              dataclasses.astuple(self.start)])
+        return hashlib.sha256(content.encode()).hexdigest()[:16]
 
     @cached_property
     def wall_segments(self) -> np.ndarray:

@@ -50,6 +50,10 @@ def run(args) -> int:
     rate = summary["trials_per_min"]
     print(f"{summary['computed']} trials run, {summary['skipped']} resumed from {out}/trials.jsonl"
           + (f", {rate:.1f} trials/min" if rate else ""))
+    files = summary["files"]
+    print(f"summary: {files['summary.json']}")
+    print(f"tables: {files['table.md']}, {files['table.csv']}")
+    print(f"histogram: {files['histogram.png']}")
     return 0
 
 

@@ -1,10 +1,12 @@
-"""The hallway study of the paper (4.2.2, Fig. 11) from a batch: the cost-indicator histogram,
-a table of our figures beside the paper's, and the batch summary. Files are written atomically.
+"""A batch's outputs: the cost-indicator histogram, tables and the summary; on the paper's
+hallway (``steinman6``) this is the hallway study (4.2.2, Fig. 11), with the paper's figures
+beside ours. Files are written atomically.
 
-``summary.json``  the figures per controller (:mod:`.metrics`) and the batch's throughput
+``summary.json``  the figures per controller (:mod:`.metrics`), the batch's throughput, and
+                  where the files are (``files``)
 ``histogram.png`` Fig. 11: a panel per controller, bins 0.4 wide on [0, 40]; the caption of a
                   panel counts what is not drawn (above 40, failed, errors)
-``table.md``, ``table.csv``  ours beside the paper's
+``table.md``, ``table.csv``  our figures (beside the paper's on its hallway)
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import json
 import math
 from pathlib import Path
 
+from ..world import load_world
 from .batch import Batch, BatchRun, finite
 from .files import atomic_write
 from .metrics import BAND, SHOWN_MAX, cost, summarize
@@ -27,6 +30,8 @@ PAPER = {
     "chemotaxis": {"share_1_5": 0.19, "over_40": 16},
 }
 PAPER_TRIALS = 150
+#: The world the paper's hallway study ran in: only its tables get the paper's columns.
+PAPER_WORLD = "steinman6"
 BIN_WIDTH = 0.4
 TITLES = {"ffs": "Force field search", "gacrw": "Gradient ascent with correlated random walks",
           "tgs": "Theseus gradient search", "chemotaxis": "Chemotaxis", "ga": "Gradient ascent",
@@ -51,11 +56,15 @@ def write_study(folder: str | Path, batch: Batch, run: BatchRun) -> dict:
     """Write summary.json, histogram.png, table.md and table.csv into ``folder``; the summary."""
     folder = Path(folder)
     summary = report(batch, run, folder)
-    atomic_write(folder / "summary.json", json.dumps(summary, indent=2) + "\n")
+    files = {name: str((folder / name).resolve()) for name in ("summary.json", "table.md", "table.csv",
+                                                                "histogram.png")}
+    summary["files"] = files
+    paper = load_world(batch.world).name == PAPER_WORLD
     atomic_write(folder / "histogram.png", histogram_png(run.rows, list(batch.controllers), batch.world))
-    table = table_rows(summary["controllers"])
+    table = table_rows(summary["controllers"], paper)
     atomic_write(folder / "table.csv", _csv(table))
-    atomic_write(folder / "table.md", markdown(summary, table))
+    atomic_write(folder / "table.md", markdown(summary, table, paper))
+    atomic_write(folder / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary
 
 
@@ -104,17 +113,19 @@ def _caption(rows: list[dict]) -> str:
     return ", ".join(parts)
 
 
-def table_rows(figures: dict) -> list[dict]:
-    """One row per controller: our figures and the paper's (None where the paper gives none)."""
+def table_rows(figures: dict, paper: bool = False) -> list[dict]:
+    """One row per controller: our figures and, with ``paper``, the paper's (None where it gives
+    none)."""
     out = []
     for c, f in figures.items():
-        paper = PAPER.get(c, {})
-        out.append({"controller": c, "trials": f["trials"], "success_rate": f["success_rate"],
-                    "cost_indicator_median": f["cost_indicator_median"], "cost_indicator_mean": f["cost_indicator_mean"],
-                    "share_1_5": f["share_1_5"], "paper_share_1_5": paper.get("share_1_5"),
-                    "over_40": f["over_40"], "paper_over_40": paper.get("over_40"),
-                    "failed": f["trials"] - f["successes"], "paper_failed": paper.get("failures"),
-                    "paper_trials": PAPER_TRIALS if paper else None})
+        row = {"controller": c, "trials": f["trials"], "success_rate": f["success_rate"],
+               "cost_indicator_median": f["cost_indicator_median"], "cost_indicator_mean": f["cost_indicator_mean"],
+               "share_1_5": f["share_1_5"], "over_40": f["over_40"], "failed": f["trials"] - f["successes"]}
+        if paper:
+            theirs = PAPER.get(c, {})
+            row.update(paper_share_1_5=theirs.get("share_1_5"), paper_over_40=theirs.get("over_40"),
+                       paper_failed=theirs.get("failures"), paper_trials=PAPER_TRIALS if theirs else None)
+        out.append(row)
     return out
 
 
@@ -126,8 +137,8 @@ def _csv(table: list[dict]) -> str:
     return buf.getvalue()
 
 
-def markdown(summary: dict, table: list[dict]) -> str:
-    """The table in Markdown, ours beside the paper's, then the per-source figures."""
+def markdown(summary: dict, table: list[dict], paper: bool = False) -> str:
+    """The table in Markdown (ours beside the paper's with ``paper``), then the per-source figures."""
     def pct(v):
         return "—" if v is None else f"{100 * v:.0f} %"
 
@@ -137,17 +148,26 @@ def markdown(summary: dict, table: list[dict]) -> str:
     def count(v, n):
         return "—" if v is None else f"{v}/{n}"
 
-    lines = [f"Hallway study on {summary['world']}: sources {', '.join(summary['sources'])}, "
-             f"{summary['trials_per_source']} trials each, seed {summary['seed']}.", "",
-             "| controller | trials | success | median CI | mean CI | in [1, 5] | paper | above 40 | paper "
-             "| failed | paper |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    title = "Hallway study (paper Fig. 11)" if paper else "Batch"
+    lines = [f"{title} on {summary['world']}: sources {', '.join(summary['sources'])}, "
+             f"{summary['trials_per_source']} trials each, seed {summary['seed']}.", ""]
+    if paper:
+        lines += ["| controller | trials | success | median CI | mean CI | in [1, 5] | paper | above 40 | paper "
+                  "| failed | paper |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    else:
+        lines += ["| controller | trials | success | median CI | mean CI | in [1, 5] | above 40 | failed |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for r in table:
-        pn = r["paper_trials"]
-        lines.append(f"| {r['controller']} | {r['trials']} | {pct(r['success_rate'])} | "
-                     f"{num(r['cost_indicator_median'])} | {num(r['cost_indicator_mean'])} | {pct(r['share_1_5'])} | "
-                     f"{pct(r['paper_share_1_5'])} | {count(r['over_40'], r['trials'])} | "
-                     f"{count(r['paper_over_40'], pn)} | {count(r['failed'], r['trials'])} | "
-                     f"{count(r['paper_failed'], pn)} |")
+        n = r["trials"]
+        cells = [r["controller"], str(n), pct(r["success_rate"]), num(r["cost_indicator_median"]),
+                 num(r["cost_indicator_mean"]), pct(r["share_1_5"])]
+        if paper:
+            pn = r["paper_trials"]
+            cells += [pct(r["paper_share_1_5"]), count(r["over_40"], n), count(r["paper_over_40"], pn),
+                      count(r["failed"], n), count(r["paper_failed"], pn)]
+        else:
+            cells += [count(r["over_40"], n), count(r["failed"], n)]
+        lines.append("| " + " | ".join(cells) + " |")
     lines += ["", "| controller | source | success | median CI | in [1, 5] | above 40 |", "|---|---|---:|---:|---:|---:|"]
     for c, f in summary["controllers"].items():
         for s, g in f.get("by_source", {}).items():

@@ -9,6 +9,7 @@ from ...controllers import controller_class
 from ...errors import InputError
 from ..metrics import throughput
 from ..outputs import describe
+from ...world import load_world
 from ..trial import TrialSettings, TrialSpec
 
 
@@ -46,8 +47,21 @@ class Batch:
                 for s in self.sources for t in range(self.trials) for c in self.controllers]
 
     def identity(self) -> dict:
-        """Plain data of everything that determines the results (what ``batch.json`` holds)."""
-        return json.loads(json.dumps(describe(self), default=str))
+        """Plain data of everything that determines each trial's result (what ``batch.json``
+        holds): the world by its content, not by the name or path it was given as, and not the
+        number of trials, so that a rerun with more trials extends the batch."""
+        data = json.loads(json.dumps(describe(self), default=str))
+        data.pop("trials")
+        data["world"] = load_world(self.world).fingerprint
+        return data
+
+
+def slot(trial) -> tuple:
+    """Where a trial (a :class:`TrialSpec` or a row of ``trials.jsonl``) sits in a batch folder,
+    which holds one world and one seed: (source, controller, trial)."""
+    if isinstance(trial, dict):
+        return trial["source"], trial["controller"], trial["trial"]
+    return trial.source, trial.controller, trial.trial
 
 
 @dataclass

@@ -9,7 +9,7 @@ from pathlib import Path
 from ...errors import InputError
 from .local import LocalPool
 from .lock import folder_lock
-from .plan import Batch, BatchRun
+from .plan import Batch, BatchRun, slot
 from .ray_pool import RayPool
 from .schedule import schedule
 from .store import TrialStore, claim
@@ -32,18 +32,19 @@ def run_batch(batch: Batch, out: str | Path, *, workers: int = 1, backend: str =
     with folder_lock(out):
         claim(batch, out / "batch.json")
         store = TrialStore(out / "trials.jsonl")
-        todo = [spec for spec in plan if spec.key not in store.rows]
+        done = {slot(row): row for row in reversed(store.rows.values())}  # the first row of a slot wins
+        todo = [spec for spec in plan if slot(spec) not in done]
         start = time.perf_counter()
         bar = _progress(len(plan), len(plan) - len(todo), progress and bool(todo))
         try:
             if todo:
                 with BACKENDS[backend](min(workers, len(todo)), batch.settings, runner) as pool:
-                    schedule(todo, pool, lambda row: (store.append(row), bar.update()))
+                    schedule(todo, pool, lambda row: (done.setdefault(slot(row), store.append(row)), bar.update()))
         finally:
             bar.close()
             store.close()
         elapsed = time.perf_counter() - start
-    return BatchRun(rows=[store.rows[spec.key] for spec in plan], computed=len(todo),
+    return BatchRun(rows=[done[slot(spec)] for spec in plan], computed=len(todo),
                     skipped=len(plan) - len(todo), elapsed_s=elapsed)
 
 

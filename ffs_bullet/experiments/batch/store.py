@@ -49,32 +49,45 @@ class TrialStore:
         if torn:
             self._fh.truncate(len(data) - len(torn))
 
-    def append(self, row: dict) -> None:
-        """Write ``row`` as one line in one system call (looping only on a short write), then fsync."""
+    def append(self, row: dict) -> dict:
+        """Write ``row`` as one line in one system call (looping only on a short write), then fsync;
+        the row as it reads back."""
         line = json.dumps(finite(row), sort_keys=True) + "\n"
         rest = memoryview(line.encode())
         while rest:
             rest = rest[self._fh.write(rest):]
         os.fsync(self._fh.fileno())
-        self.rows.setdefault(row["key"], json.loads(line))
+        return self.rows.setdefault(row["key"], json.loads(line))
 
     def close(self) -> None:
         self._fh.close()
 
 
 def claim(batch: Batch, path: Path) -> None:
-    """Write ``batch.json`` for a new folder, or check that the folder's batch is this one."""
+    """Write ``batch.json`` for a new folder, or check that the folder's batch is this one (the
+    same :meth:`Batch.identity`; the number of trials may differ). The file also notes, for
+    people, the world as last given and the largest number of trials run."""
     mine = batch.identity()
-    if not path.exists():
-        atomic_write(path, json.dumps({"batch": mine}, indent=2, sort_keys=True) + "\n")
-        return
-    try:
-        theirs = json.loads(path.read_text())["batch"]
-    except (OSError, ValueError, KeyError, TypeError):
-        raise InputError("not a batch description; remove the folder or choose another --out", source=str(path)) \
-            from None
-    if theirs != mine:
-        diffs = [f"{k} {json.dumps(theirs.get(k))} there, {json.dumps(mine.get(k))} now"
-                 for k in sorted(set(theirs) | set(mine)) if theirs.get(k) != mine.get(k)]
-        raise InputError(f"this folder holds a batch with other arguments ({'; '.join(diffs)[:300]}); rerun with "
-                         "the same arguments to resume it, or choose another --out", source=str(path))
+    trials = batch.trials
+    if path.exists():
+        try:
+            data = json.loads(path.read_text())
+            theirs = data["batch"]
+            trials = max(trials, int(data.get("trials", 0)))
+        except (OSError, ValueError, KeyError, TypeError):
+            raise InputError("not a batch description; remove the folder or choose another --out",
+                             source=str(path)) from None
+        if theirs != mine:
+            diffs = [_difference(k, theirs.get(k), mine.get(k)) for k in sorted(set(theirs) | set(mine))
+                     if theirs.get(k) != mine.get(k)]
+            raise InputError(f"this folder holds a batch with other arguments ({'; '.join(diffs)[:300]}); rerun "
+                             "with the same arguments to resume it (more --trials extend it), or choose another "
+                             "--out", source=str(path))
+    atomic_write(path, json.dumps({"batch": mine, "world": batch.world, "trials": trials}, indent=2,
+                                  sort_keys=True) + "\n")
+
+
+def _difference(key: str, theirs, mine) -> str:
+    if key == "world":
+        return f"world: another floor plan (content {theirs} there, {mine} now)"
+    return f"{key} {json.dumps(theirs)} there, {json.dumps(mine)} now"
