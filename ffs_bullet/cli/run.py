@@ -6,6 +6,7 @@ import os
 import sys
 
 from ..errors import InputError
+from ..experiments.animation import FORMATS, check_format
 from ..experiments.files import output_dir
 from ..experiments.options import add_trial_options, check_seed, controller_params, settings_from_args
 from ..experiments.outputs import run_with_outputs
@@ -25,6 +26,9 @@ def add_arguments(p) -> None:
     p.add_argument("--start", metavar="X,Y", help="start position in metres (default: sampled from the seed)")
     add_out(p, "out/run", "output folder for the trajectory (.npz), the summary (.json) and any figure")
     p.add_argument("--plot", action="store_true", help="write a PNG of the trajectory (and FFS's map layers)")
+    p.add_argument("--animate", nargs="?", const="gif", choices=FORMATS, metavar="gif|mp4",
+                   help="write a movie of the trial, one frame per decision: a GIF, or an MP4 (needs ffmpeg) "
+                        "(default: none; --animate alone: gif)")
     add_json(p)
     p.add_argument("--gui", action="store_true", help="show the PyBullet GUI (needs a display)")
     add_trial_options(p)
@@ -38,13 +42,15 @@ def run(args) -> int:
     if args.gui and sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or
                                                               os.environ.get("WAYLAND_DISPLAY")):
         raise InputError("no display to show the GUI on (DISPLAY is not set): run without --gui", key="--gui")
+    if args.animate:
+        check_format(args.animate)
     settings = settings_from_args(args)
     out = output_dir(args.out)
     results = []
     for source in sources:
         spec = TrialSpec(world=args.world, source=source, controller=args.controller, params=params,
                          seed=check_seed(args.seed), trial=check_seed(args.trial, "--trial"), start=start)
-        result = run_with_outputs(spec, settings, out, plot=args.plot)
+        result = run_with_outputs(spec, settings, out, plot=args.plot, animate=args.animate)
         results.append(result.to_dict())
         if not args.json:
             _print(result)
@@ -61,3 +67,5 @@ def _print(result) -> None:
     print(f"trajectory: {result.trajectory_file}")
     if "plot_file" in result.info:
         print(f"plot: {result.info['plot_file']}")
+    if "animation_file" in result.info:
+        print(f"animation: {result.info['animation_file']}")

@@ -35,12 +35,15 @@ def trial_stem(spec: TrialSpec) -> str:
 
 
 def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Path, *, plot: bool = False,
-                     trajectory_path: str | Path | None = None, extra_meta: dict | None = None) -> TrialResult:
+                     animate: str | None = None, trajectory_path: str | Path | None = None,
+                     extra_meta: dict | None = None) -> TrialResult:
     """Run a trial, write its trajectory (``.npz``) and summary (``.json``) into ``out_dir`` and,
-    with ``plot``, a PNG of the trajectory; returns the result with ``trajectory_file`` set."""
+    with ``plot``, a PNG of the trajectory (with the controller's layers where it has them); with
+    ``animate`` ('gif' or 'mp4'), a movie of it. Returns the result with ``trajectory_file`` set
+    (and ``info["plot_file"]``, ``info["animation_file"]``)."""
     plan = load_world(spec.world)
     out_dir = Path(out_dir)
-    log = TrajectoryLog(keep_snapshots=plot)
+    log = TrajectoryLog(keep_frames=plot or bool(animate))
     result = run_trial(spec, settings, plan=plan, log=log)
     path = Path(trajectory_path) if trajectory_path else out_dir / f"{trial_stem(spec)}.npz"
     meta = {"spec": describe(spec), "settings": describe(settings), "result": result.to_dict(),
@@ -51,14 +54,21 @@ def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Pa
     summary.parent.mkdir(parents=True, exist_ok=True)
     summary.write_text(json.dumps(result.to_dict(), indent=2, default=str) + "\n")
     if plot:
+        from .layers import drawer_for
+
         png = out_dir / f"{path.stem}.png"
-        if log.snapshots:
+        if any(map(drawer_for, log.frames)):
             from .snapshots import plot_search
 
-            plot_search(png, plan, log.arrays(), meta, log.snapshots)
+            plot_search(png, plan, log.arrays(), meta, log.frames)
         else:
             from .plots import plot_trajectory
 
             plot_trajectory(png, plan, log.arrays(), meta)
         result.info["plot_file"] = str(png.resolve())
+    if animate:
+        from .animation import animate_trial
+
+        movie = animate_trial(out_dir / f"{path.stem}.{animate}", plan, log.arrays(), meta, log.frames, animate)
+        result.info["animation_file"] = str(movie.resolve())
     return result

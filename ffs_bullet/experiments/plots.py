@@ -12,7 +12,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import PathPatch  # noqa: E402
 from matplotlib.path import Path as MplPath  # noqa: E402
 
-from ..world import FloorPlan  # noqa: E402
+from ..world import SUCCESS_RADIUS_M, FloorPlan  # noqa: E402
 
 MATERIAL_COLOURS = {"concrete": "#555555", "brick": "#9c4a2f", "drywall": "#a0a0a0", "glass": "#58a6d6",
                     "wood": "#b5853a", "metal": "#2b2b6b"}
@@ -49,33 +49,85 @@ def draw_plan(ax, plan: FloorPlan, *, sources: bool = True, free_space: bool = T
     ax.set_ylabel("y (m)")
 
 
-def plot_trajectory(path: str | Path, plan: FloorPlan, arrays: dict, meta: dict, title: str | None = None) -> Path:
-    """A PNG of the plan with the trajectory, the start, the decisions and the source."""
-    minx, miny, maxx, maxy = plan.bounds
-    width = max(6.0, min(14.0, (maxx - minx) / 2.5))
-    height = max(3.5, min(12.0, width * (maxy - miny) / max(maxx - minx, 1e-6) + 1.2))
-    fig, ax = plt.subplots(figsize=(width, height))
-    draw_plan(ax, plan)
-    ax.plot(arrays["x"], arrays["y"], color="#1f5fbf", linewidth=1.3, zorder=4, label="trajectory")
-    if len(arrays.get("decision_x", [])):
-        ax.plot(arrays["decision_x"], arrays["decision_y"], ".", color="#1f5fbf", markersize=3, zorder=5)
+#: A robot closer than its radius plus this to a wall is drawn as touching it (m).
+CONTACT_TOLERANCE_M = 0.01
+
+
+def wall_contacts(plan: FloorPlan, arrays: dict, robot_radius: float) -> np.ndarray:
+    """Where the robot started touching a wall, from the trajectory and the walls' geometry:
+    the ticks at which its centre comes within ``robot_radius`` (+ 1 cm) of a wall after being
+    farther; an ``(n, 2)`` array (m)."""
+    import shapely
+
+    xy = np.column_stack([arrays["x"], arrays["y"]])
+    if not len(xy):
+        return np.empty((0, 2))
+    near = shapely.distance(plan.wall_area, shapely.points(xy)) <= robot_radius + CONTACT_TOLERANCE_M
+    starts = near & ~np.concatenate([[False], near[:-1]])
+    return xy[starts]
+
+
+def draw_trial(ax, plan: FloorPlan, arrays: dict, meta: dict, *, upto: float | None = None) -> list:
+    """The plan, the trajectory (up to sim time ``upto``), the start, the source with its success
+    radius and the wall contacts on ``ax``; the legend handles for all of it."""
+    from matplotlib.lines import Line2D
+
+    draw_plan(ax, plan, sources=False)
+    keep = arrays["t"] <= upto if upto is not None else slice(None)
+    ax.plot(arrays["x"][keep], arrays["y"][keep], color="#1f5fbf", linewidth=1.3, zorder=4)
     result = meta.get("result", {})
-    start = result.get("start") or [arrays["x"][0], arrays["y"][0]]
-    ax.plot(start[0], start[1], "o", color="green", markersize=8, zorder=6, label="start")
+    start = (result.get("start") or [arrays["x"][0], arrays["y"][0]])[:2]
+    ax.plot(*start, "o", color="green", markersize=8, zorder=6)
     src = plan.source(meta["spec"]["source"])
-    ax.add_patch(plt.Circle(src.position, 0.6096, fill=False, color="crimson", linestyle="--", zorder=6))
-    if title is None:
-        ci = result.get("cost_indicator", float("nan"))
-        title = (f"{plan.name}, source {src.name}, {meta['spec']['controller']} (seed {meta['spec']['seed']}): "
-                 f"{result.get('reason', '?')}, cost indicator {ci:.2f}")
-    ax.set_title(title, fontsize=10)
-    ax.legend(loc="best", fontsize=8)
+    ax.plot(*src.position, marker="*", color="crimson", markersize=12, zorder=6, linestyle="none")
+    ax.add_patch(plt.Circle(src.position, SUCCESS_RADIUS_M, fill=False, color="crimson", linestyle="--", zorder=6))
+    radius = meta.get("settings", {}).get("motion", {}).get("robot_radius", 0.177)
+    contacts = wall_contacts(plan, arrays, radius)
+    if upto is None and len(contacts):
+        ax.plot(contacts[:, 0], contacts[:, 1], "x", color="#ff7f0e", markersize=7, markeredgewidth=2, zorder=7)
+    handles = [Line2D([], [], color="#1f5fbf", linewidth=1.3, label="trajectory"),
+               Line2D([], [], marker="o", color="green", linestyle="none", markersize=7, label="start"),
+               Line2D([], [], marker="*", color="crimson", linestyle="none", markersize=10,
+                      label=f"source {src.name}"),
+               Line2D([], [], color="crimson", linestyle="--", label=f"success radius {SUCCESS_RADIUS_M} m")]
+    if upto is None:
+        handles.append(Line2D([], [], marker="x", color="#ff7f0e", linestyle="none", markersize=7, markeredgewidth=2,
+                              label=f"collisions: {result.get('collisions', '?')}"))
+    for material in sorted({w.material for w in plan.walls}):
+        handles.append(Line2D([], [], color=MATERIAL_COLOURS[material], linewidth=3, label=f"{material} wall"))
+    return handles
+
+
+def trial_title(plan: FloorPlan, meta: dict) -> str:
+    result, spec = meta.get("result", {}), meta["spec"]
+    ci = result.get("cost_indicator")
+    ci = float("nan") if ci is None else ci
+    return (f"{plan.name}, source {spec['source']}, {spec['controller']} (seed {spec['seed']}, trial "
+            f"{spec.get('trial', 0)}): {result.get('reason', '?')}, cost indicator {ci:.2f}")
+
+
+def plan_limits(ax, plan: FloorPlan) -> None:
+    minx, miny, maxx, maxy = plan.bounds
     ax.set_xlim(minx - 0.5, maxx + 0.5)
     ax.set_ylim(miny - 0.5, maxy + 0.5)
+
+
+def plot_trajectory(path: str | Path, plan: FloorPlan, arrays: dict, meta: dict, title: str | None = None) -> Path:
+    """A PNG of the plan with the trajectory, the start, the source and its success radius, the
+    wall contacts, and a legend (walls by material) beside the plan."""
+    minx, miny, maxx, maxy = plan.bounds
+    width = max(6.0, min(12.0, (maxx - minx) / 2.5))
+    height = max(3.0, min(9.0, width * (maxy - miny) / max(maxx - minx, 1e-6) + 1.0))
+    fig, ax = plt.subplots(figsize=(width + 3.2, height))
+    handles = draw_trial(ax, plan, arrays, meta)
+    if len(arrays.get("decision_x", [])):
+        ax.plot(arrays["decision_x"], arrays["decision_y"], ".", color="#1f5fbf", markersize=3, zorder=5)
+    ax.set_title(title or trial_title(plan, meta), fontsize=10)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    plan_limits(ax, plan)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
-

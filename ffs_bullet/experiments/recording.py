@@ -28,11 +28,11 @@ TICK_FIELDS = ("t", "x", "y", "yaw", "v", "omega", "wheel_left", "wheel_right")
 class TrajectoryLog:
     """Collects a trial's ticks and decisions; :meth:`save` writes them as one ``.npz``."""
 
-    def __init__(self, keep_snapshots: bool = False):
+    def __init__(self, keep_frames: bool = False):
         self.ticks: list[tuple] = []
         self.decisions: list[dict] = []
-        self.keep_snapshots = keep_snapshots
-        self.snapshots: list[dict] = []
+        self.keep_frames = keep_frames
+        self.frames: list[dict] = []  # per decision, for figures: pose, laser hits, the controller's snapshot
 
     def tick(self, t, pose, v, omega, left, right) -> None:
         self.ticks.append((t, pose[0], pose[1], pose[2], v, omega, left, right))
@@ -48,10 +48,10 @@ class TrajectoryLog:
             "has_target": decision.target is not None,
             "mode": decision.mode, "rss_mean": float(finite.mean()) if finite.size else -math.inf,
             "rss_n": int(finite.size), "scan_min": scan_min})
-        if self.keep_snapshots:
-            snap = controller.snapshot()
-            if snap:
-                self.snapshots.append({"step": obs.step, "time": obs.time, "pose": list(obs.pose), **snap})
+        if self.keep_frames:
+            hits = obs.scan.hit_points() if obs.scan is not None else np.empty((0, 2))
+            self.frames.append({"step": obs.step, "time": obs.time, "pose": list(obs.pose), "scan": hits,
+                                **controller.snapshot()})
 
     def arrays(self) -> dict[str, np.ndarray]:
         ticks = np.array(self.ticks, dtype=float).reshape(-1, len(TICK_FIELDS))

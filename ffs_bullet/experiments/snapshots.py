@@ -1,8 +1,10 @@
-"""The FFS figure (paper Fig. 10): the trajectory, and at a few steps the robot's line map L,
-compensation lines B, discarded cells D, candidate cells C and the force direction G."""
+"""The search figure of ``run --plot`` for a controller with map layers (FFS: paper Fig. 10): the
+whole trajectory, and at a few decisions the controller's layers (drawn by :mod:`.layers`), in a
+grid that fits one screen."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import matplotlib
@@ -11,7 +13,16 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .plots import draw_plan  # noqa: E402
+from .layers import drawer_for  # noqa: E402
+from .plots import draw_trial, plan_limits, trial_title  # noqa: E402
+
+#: The figure fits in this many inches at :data:`DPI` (1600 x 950 pixels: one laptop screen).
+SCREEN_IN = (16.0, 9.5)
+DPI = 100
+#: Inches for the legend column, the figure's title, and each panel's title and axis labels.
+LEGEND_IN = 2.8
+TITLE_IN = 0.5
+PANEL_MARGIN_IN = 0.8
 
 
 def pick_snapshots(snapshots: list[dict], count: int = 3) -> list[dict]:
@@ -22,61 +33,50 @@ def pick_snapshots(snapshots: list[dict], count: int = 3) -> list[dict]:
     return [snapshots[i] for i in idx]
 
 
-def draw_snapshot(ax, snap: dict, cell_size: float = 0.2) -> None:
-    """One snapshot's map and force on ``ax``."""
-    for key, colour, size in (("discarded", "#b0b0b0", 4), ("candidate", "#7fc97f", 4)):
-        cells = np.asarray(snap.get(key, []), dtype=float).reshape(-1, 2)
-        if len(cells):
-            ax.scatter(cells[:, 0], cells[:, 1], s=size, marker="s", color=colour, linewidths=0, zorder=3,
-                       label=f"{'D' if key == 'discarded' else 'C'} ({len(cells)} cells)")
-    for key, colour, label in (("lines", "black", "line map L"), ("compensation", "red", "compensation B")):
-        segs = np.asarray(snap.get(key, []), dtype=float).reshape(-1, 4)
-        for i, (x0, y0, x1, y1) in enumerate(segs):
-            ax.plot([x0, x1], [y0, y1], color=colour, linewidth=1.4, zorder=4, label=label if i == 0 else None)
-    x, y = snap["pose"][:2]
-    g = np.asarray(snap.get("force", [0, 0]), dtype=float)
-    ax.plot(x, y, "o", color="#1f5fbf", markersize=6, zorder=6)
-    if g.any():
-        ax.annotate("", xy=(x + 1.5 * g[0], y + 1.5 * g[1]), xytext=(x, y), zorder=7,
-                    arrowprops={"arrowstyle": "->", "color": "#d62728", "linewidth": 2})
-    target = np.asarray(snap.get("target", [np.nan, np.nan]), dtype=float)
-    if np.isfinite(target).all():
-        ax.plot(*target, "x", color="#d62728", markersize=8, zorder=7, label="x_m")
+def grid_shape(panels: int, aspect: float, screen: tuple[float, float] = SCREEN_IN):
+    """(rows, cols, panel width in inches) that give ``panels`` panels of height/width ``aspect``
+    (plus :data:`PANEL_MARGIN_IN` of titles and labels) the largest size within ``screen``."""
+    best = None
+    for cols in range(1, panels + 1):
+        rows = math.ceil(panels / cols)
+        width = min(screen[0] / cols, (screen[1] - TITLE_IN) / rows / aspect - PANEL_MARGIN_IN / aspect)
+        if best is None or width > best[2] + 1e-9:
+            best = (rows, cols, width)
+    return best
 
 
 def plot_search(path: str | Path, plan, arrays: dict, meta: dict, snapshots: list[dict]) -> Path:
-    """A PNG: the whole trajectory on top, and one panel per picked snapshot below."""
-    picked = pick_snapshots(snapshots)
+    """A PNG: the whole trajectory, and a panel per picked snapshot, in a grid of one screen with
+    the legend in a column on the right."""
+    picked = pick_snapshots([s for s in snapshots if drawer_for(s)])
     minx, miny, maxx, maxy = plan.bounds
     aspect = (maxy - miny + 1) / (maxx - minx + 1)
-    width = 11.0
-    panel_h = max(2.5, width * aspect)
-    fig, axes = plt.subplots(1 + len(picked), 1, figsize=(width, panel_h * (1 + len(picked)) + 0.6))
-    axes = np.atleast_1d(axes)
-    result = meta.get("result", {})
-    src = plan.source(meta["spec"]["source"])
-    ax = axes[0]
-    draw_plan(ax, plan)
-    ax.plot(arrays["x"], arrays["y"], color="#1f5fbf", linewidth=1.3, zorder=4)
-    ax.plot(*result.get("start", [arrays["x"][0], arrays["y"][0]])[:2], "o", color="green", markersize=8, zorder=6)
-    ax.add_patch(plt.Circle(src.position, 0.6096, fill=False, color="crimson", linestyle="--", zorder=6))
-    ax.set_title(f"{plan.name}, source {src.name}, {meta['spec']['controller']} (seed {meta['spec']['seed']}): "
-                 f"{result.get('reason', '?')}, cost indicator {result.get('cost_indicator', float('nan')):.2f}",
-                 fontsize=10)
-    t = arrays["t"]
-    for ax, snap in zip(axes[1:], picked):
-        draw_plan(ax, plan, free_space=False)
-        upto = t <= snap.get("time", np.inf)
-        ax.plot(arrays["x"][upto], arrays["y"][upto], color="#1f5fbf", linewidth=1.0, zorder=5)
-        draw_snapshot(ax, snap)
-        ax.set_title(f"step {snap['step']}: d_hat {snap.get('d_hat', float('nan')):.2f} m", fontsize=9)
-        ax.legend(loc="upper left", fontsize=7, markerscale=2, ncol=3)
-    for ax in axes:
-        ax.set_xlim(minx - 0.5, maxx + 0.5)
-        ax.set_ylim(miny - 0.5, maxy + 0.5)
-    fig.tight_layout()
+    screen = (SCREEN_IN[0] - LEGEND_IN, SCREEN_IN[1])
+    rows, cols, panel_w = grid_shape(1 + len(picked), aspect, screen)
+    size = (panel_w * cols + LEGEND_IN, rows * (panel_w * aspect + PANEL_MARGIN_IN) + TITLE_IN)
+    fig, axes = plt.subplots(rows, cols, figsize=size, squeeze=False)
+    axes = axes.ravel()
+    handles = draw_trial(axes[0], plan, arrays, meta)
+    axes[0].set_title("whole trial", fontsize=9)
+    drawers = [drawer_for(snap) for snap in picked]
+    for ax, snap, drawer in zip(axes[1:], picked, drawers):
+        draw_trial(ax, plan, arrays, meta, upto=snap.get("time", np.inf))
+        caption = drawer.caption(snap)
+        ax.set_title(f"decision {snap['step']} at {snap['time']:.0f} s" + (f": {caption}" if caption else ""),
+                     fontsize=9)
+    for ax in axes[:1 + len(picked)]:
+        plan_limits(ax, plan)
+        ax.tick_params(labelsize=7)
+    for ax in axes[1 + len(picked):]:
+        ax.set_visible(False)
+    layer_handles = drawers[0].legend() if drawers else []
+    fig.suptitle(trial_title(plan, meta), fontsize=10)
+    fig.legend(handles=handles + layer_handles, loc="center right", fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0, 1 - LEGEND_IN / size[0], 1))
+    for ax, snap, drawer in zip(axes[1:], picked, drawers):  # after the layout: cells are sized to the axes
+        drawer(ax).update(snap)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
