@@ -22,6 +22,7 @@ COMMANDS = {
     "rss-map": "rss_map",
     "gradient-field": "gradient_field",
     "record": "record",
+    "replay": "replay",
     "tune": "tune",
     "bench": "bench",
     "worlds": "worlds",

@@ -5,10 +5,11 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import re
 from pathlib import Path
 
 from .. import __version__
-from ..world import load_world
+from ..world import FloorPlan, load_world
 from .recording import TrajectoryLog
 from .trial import TrialResult, TrialSettings, TrialSpec, run_trial
 
@@ -31,17 +32,21 @@ def config_hash(spec: TrialSpec, settings: TrialSettings) -> str:
 
 
 def trial_stem(spec: TrialSpec) -> str:
-    return f"{Path(spec.world).stem}_{spec.source}_{spec.controller}_s{spec.seed}_t{spec.trial}"
+    """The file name stem of a trial's outputs; a controller named by import path
+    (``pkg.mod:Class``) appears as ``pkg.mod-Class``."""
+    controller = re.sub(r"[^\w.-]+", "-", spec.controller)
+    return f"{Path(spec.world).stem}_{spec.source}_{controller}_s{spec.seed}_t{spec.trial}"
 
 
 def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Path, *, plot: bool = False,
                      animate: str | None = None, trajectory_path: str | Path | None = None,
-                     extra_meta: dict | None = None) -> TrialResult:
+                     extra_meta: dict | None = None, plan: FloorPlan | None = None) -> TrialResult:
     """Run a trial, write its trajectory (``.npz``) and summary (``.json``) into ``out_dir`` and,
     with ``plot``, a PNG of the trajectory (with the controller's layers where it has them); with
     ``animate`` ('gif' or 'mp4'), a movie of it. Returns the result with ``trajectory_file`` set
-    (and ``info["plot_file"]``, ``info["animation_file"]``)."""
-    plan = load_world(spec.world)
+    (and ``info["plot_file"]``, ``info["animation_file"]``). ``plan`` is the world if it is
+    already loaded (a recording's own document)."""
+    plan = plan or load_world(spec.world)
     out_dir = Path(out_dir)
     log = TrajectoryLog(keep_frames=plot or bool(animate))
     result = run_trial(spec, settings, plan=plan, log=log)

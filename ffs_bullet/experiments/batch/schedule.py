@@ -36,4 +36,5 @@ def _row(spec: TrialSpec, attempts: int, errors: list[str], result: dict | None)
     if result is None:
         result = {"success": False, "reason": "error", "cost_indicator": None, "world": spec.world,
                   "source": spec.source, "controller": spec.controller, "seed": spec.seed, "trial": spec.trial}
-    return {**row, **result, "params": [list(p) for p in spec.params]}
+    # the controller as the batch names it (a built-in name, an import path or an entry point)
+    return {**row, **result, "controller": spec.controller, "params": [list(p) for p in spec.params]}
