@@ -45,15 +45,15 @@ def animate_trial(path: str | Path, plan, arrays: dict, meta: dict, frames: list
     from matplotlib.lines import Line2D
 
     from .layers import drawer_for
-    from .plots import draw_trial, plan_limits, trial_title
+    from .plots import draw_trial, plan_limits, robot_radius, trial_title
 
     minx, miny, maxx, maxy = plan.bounds
     aspect = (maxy - miny + 1) / (maxx - minx + 1)
     fig, ax = plt.subplots(figsize=(WIDTH_IN + 2.6, max(2.5, WIDTH_IN * aspect + 0.9)), dpi=DPI)
     handles = draw_trial(ax, plan, arrays, meta, upto=-math.inf)  # the plan, start and source
     path_line, = ax.plot([], [], color="#1f5fbf", linewidth=1.3, zorder=4)  # grown frame by frame
-    robot = plt.Circle((np.nan, np.nan), meta.get("settings", {}).get("motion", {}).get("robot_radius", 0.177),
-                       facecolor="#1f5fbf", edgecolor="black", alpha=0.8, zorder=8)
+    robot = plt.Circle((np.nan, np.nan), robot_radius(meta), facecolor="#1f5fbf", edgecolor="black", alpha=0.8,
+                       zorder=8)
     ax.add_patch(robot)
     nose, = ax.plot([], [], color="white", linewidth=1.5, zorder=9)
     scan, = ax.plot([], [], ".", color="#e377c2", markersize=2.5, zorder=5)

@@ -12,6 +12,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import PathPatch  # noqa: E402
 from matplotlib.path import Path as MplPath  # noqa: E402
 
+from ..motion.driver import MotionConfig  # noqa: E402
 from ..world import SUCCESS_RADIUS_M, FloorPlan  # noqa: E402
 
 MATERIAL_COLOURS = {"concrete": "#555555", "brick": "#9c4a2f", "drywall": "#a0a0a0", "glass": "#58a6d6",
@@ -81,8 +82,7 @@ def draw_trial(ax, plan: FloorPlan, arrays: dict, meta: dict, *, upto: float | N
     src = plan.source(meta["spec"]["source"])
     ax.plot(*src.position, marker="*", color="crimson", markersize=12, zorder=6, linestyle="none")
     ax.add_patch(plt.Circle(src.position, SUCCESS_RADIUS_M, fill=False, color="crimson", linestyle="--", zorder=6))
-    radius = meta.get("settings", {}).get("motion", {}).get("robot_radius", 0.177)
-    contacts = wall_contacts(plan, arrays, radius)
+    contacts = wall_contacts(plan, arrays, robot_radius(meta))
     if upto is None and len(contacts):
         ax.plot(contacts[:, 0], contacts[:, 1], "x", color="#ff7f0e", markersize=7, markeredgewidth=2, zorder=7)
     handles = [Line2D([], [], color="#1f5fbf", linewidth=1.3, label="trajectory"),
@@ -96,6 +96,11 @@ def draw_trial(ax, plan: FloorPlan, arrays: dict, meta: dict, *, upto: float | N
     for material in sorted({w.material for w in plan.walls}):
         handles.append(Line2D([], [], color=MATERIAL_COLOURS[material], linewidth=3, label=f"{material} wall"))
     return handles
+
+
+def robot_radius(meta: dict) -> float:
+    """The robot's footprint radius (m) in a trajectory's metadata (its motion settings)."""
+    return meta.get("settings", {}).get("motion", {}).get("robot_radius", MotionConfig().robot_radius)
 
 
 def trial_title(plan: FloorPlan, meta: dict) -> str:

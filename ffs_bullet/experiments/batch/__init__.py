@@ -1,4 +1,7 @@
-"""Batches of paired trials, run in parallel and resumable.
+"""Batches of paired trials, run in parallel and resumable: the plan (:mod:`.plan`), the
+resumable store (:mod:`.store`), the folder lock (:mod:`.lock`), what a worker does with a
+trial (:mod:`.tasks`), retries (:mod:`.schedule`), the local and Ray pools (:mod:`.local`,
+:mod:`.ray_pool`) and the run that ties them together (:mod:`.run`).
 
 A :class:`Batch` is a plan: every controller runs trials ``0 .. trials-1`` of every source, and
 trial ``t`` of a source has the same start for every controller (the start depends only on
@@ -7,11 +10,13 @@ not depend on the number of workers, the backend or the order in which trials fi
 
 Guarantees of :func:`run_batch` in a folder ``DIR``:
 
-- ``DIR/batch.json`` holds the arguments that determine the results; a rerun in ``DIR`` with
-  other arguments is refused (an :class:`InputError` naming what differs).
+- ``DIR/batch.json`` holds the arguments that determine the results (:meth:`Batch.identity`:
+  the world by its content, not by the name or path given; not the number of trials); a rerun
+  in ``DIR`` with other arguments is refused (an :class:`InputError` naming what differs).
 - ``DIR/trials.jsonl`` gets one JSON line per finished trial, appended by the parent process
-  only and flushed to disk (fsync) at once. A rerun skips the trials already there and runs
-  only the rest; a torn last line (the parent killed mid-write) is cut off first.
+  only and flushed to disk (fsync) at once. A rerun skips the trials already there (matched by
+  source, controller and trial) and runs only the rest, so a larger ``trials`` extends the
+  batch; a torn last line (the parent killed mid-write) is cut off first.
 - A trial that raises, or whose worker process dies, is retried once; if the retry fails too
   it is recorded as an error row (``status: error``) with both messages, and the batch goes on.
 - A lock (``DIR/.lock``) keeps two batches from writing one folder at the same time.
