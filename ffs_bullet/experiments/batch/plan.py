@@ -1,0 +1,78 @@
+"""The plan of a batch: which paired trials it runs, and what one run of it did."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+from ...controllers import controller_class
+from ...errors import InputError
+from ..metrics import throughput
+from ..outputs import describe
+from ...world import load_world
+from ..trial import TrialSettings, TrialSpec
+
+
+@dataclass(frozen=True)
+class Batch:
+    """What a batch runs: ``trials`` paired trials per source for each controller, with
+    per-controller parameter overrides ``params`` ((controller, ((name, value), ...)), ...)."""
+
+    world: str
+    controllers: tuple[str, ...]
+    sources: tuple[str, ...]
+    trials: int
+    seed: int = 0
+    params: tuple[tuple[str, tuple], ...] = ()
+    settings: TrialSettings = field(default_factory=TrialSettings)
+
+    def __post_init__(self):
+        for name, items in (("--controllers", self.controllers), ("--sources", self.sources)):
+            if not items:
+                raise InputError("expected at least one name", key=name)
+            if len(set(items)) != len(items):
+                raise InputError(f"expected distinct names, got {', '.join(items)}", key=name)
+        for c in self.controllers:
+            controller_class(c)
+        if not (isinstance(self.trials, int) and self.trials >= 1):
+            raise InputError(f"expected a positive number of trials, got {self.trials}", key="--trials")
+        if not 0 <= self.seed < 2**63:
+            raise InputError(f"expected a non-negative integer, got {self.seed}", key="--seed")
+
+    def plan(self) -> list[TrialSpec]:
+        """Every trial, source by source, trial by trial, controller by controller."""
+        overrides = dict(self.params)
+        return [TrialSpec(world=self.world, source=s, controller=c, params=tuple(overrides.get(c, ())),
+                          seed=self.seed, trial=t)
+                for s in self.sources for t in range(self.trials) for c in self.controllers]
+
+    def identity(self) -> dict:
+        """Plain data of everything that determines each trial's result (what ``batch.json``
+        holds): the world by its content, not by the name or path it was given as, and not the
+        number of trials, so that a rerun with more trials extends the batch."""
+        data = json.loads(json.dumps(describe(self), default=str))
+        data.pop("trials")
+        data["world"] = load_world(self.world).fingerprint
+        return data
+
+
+def slot(trial) -> tuple:
+    """Where a trial (a :class:`TrialSpec` or a row of ``trials.jsonl``) sits in a batch folder,
+    which holds one world and one seed: (source, controller, trial)."""
+    if isinstance(trial, dict):
+        return trial["source"], trial["controller"], trial["trial"]
+    return trial.source, trial.controller, trial.trial
+
+
+@dataclass
+class BatchRun:
+    """The rows of a batch in plan order, and what this run did (``elapsed_s`` wall time)."""
+
+    rows: list[dict]
+    computed: int
+    skipped: int
+    elapsed_s: float
+
+    @property
+    def trials_per_min(self) -> float | None:
+        return throughput(self.computed, self.elapsed_s)
