@@ -51,7 +51,8 @@ def last_json(capsys) -> dict:
 def test_both_routes_give_the_users_class(own, entry_point):
     assert controller_class(PATH) is own.Climber
     assert controller_class(entry_point) is own.Climber
-    assert entry_point in controller_names() and controller_names()[:2] == ["ffs", "gacrw"]
+    names = controller_names()
+    assert entry_point in names and names[:3] == ["ffs", "ffs-paper", "gacrw"]  # the package's own come first
 
 
 @pytest.mark.parametrize("route", ["path", "entry point"])
