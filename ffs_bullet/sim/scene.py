@@ -27,7 +27,17 @@ LASER_GROUP = 4
 
 @dataclass(frozen=True)
 class SimConfig:
-    """Physics settings. Rates in Hz; torques in N m; friction coefficients are dimensionless."""
+    """Physics settings. Rates in Hz; torques in N m; friction coefficients are dimensionless.
+
+    ``contact_threshold`` (m) is Bullet's contact breaking threshold: two shapes get contact
+    points once closer than this and keep them until they part by more. Bullet's default of
+    0.02 m keeps up to three stale points under each rolling wheel (a point stays until the
+    wheel has rolled 2 cm past it), each with its normal and friction rows in the solver; at
+    2 mm the robot steps about 1.5 times faster and its motion stays within 1 cm of the 480 Hz
+    reference (``scripts/physics_rate.py``). A wall contact (:attr:`Scene.collisions`) is a
+    contact point, so the robot touches a wall when it comes within this distance of it. Bullet
+    holds the value for the whole process and reads it when a contact starts, so scenes stepped
+    side by side in one process must agree on it."""
 
     physics_hz: int = 120
     control_hz: int = 20
@@ -36,6 +46,7 @@ class SimConfig:
     implicit_cylinder: bool = True
     solver_iterations: int = 50
     solver_residual: float = 1e-3  # the solver stops iterating once its residual is below this
+    contact_threshold: float = 0.002  # m: contact points are kept while closer than this (below)
     floor_friction: float = 1.0
     gui: bool = False
 
@@ -47,7 +58,7 @@ class SimConfig:
         if self.physics_hz % self.control_hz:
             raise InputError(f"physics_hz {self.physics_hz} is not a multiple of control_hz {self.control_hz}",
                              key="control_hz")
-        for name in ("wheel_max_torque", "wheel_max_speed", "floor_friction"):
+        for name in ("wheel_max_torque", "wheel_max_speed", "floor_friction", "contact_threshold"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise InputError(f"expected a positive number, got {value!r}", key=name)
@@ -62,11 +73,15 @@ class Scene:
     """Walls from a :class:`FloorPlan` and one URDF robot in a headless PyBullet client.
 
     Everything that touches PyBullet for a trial goes through this object; create one per trial
-    and :meth:`close` it (or use it as a context manager).
+    and :meth:`close` it (or use it as a context manager). ``walls=False`` leaves the plan's
+    walls out (the robot alone on the floor, for the physics-only speed figure).
+
+    Static bodies (floor, walls, obstacles) are plain rigid bodies, not multibodies (PyBullet's
+    ``useMaximalCoordinates``): the same motion, stepped about 10 % faster.
     """
 
     def __init__(self, plan: FloorPlan, start_pose: tuple[float, float, float], config: SimConfig = SimConfig(),
-                 robot: RobotSpec | None = None):
+                 robot: RobotSpec | None = None, walls: bool = True):
         self.plan = plan
         self.config = config
         self.robot = robot or RobotSpec.from_urdf()
@@ -79,13 +94,17 @@ class Scene:
         self._base_pose = c.getBasePositionAndOrientation
         self._motor_array = c.setJointMotorControlArray
         self._link_state = c.getLinkState
-        c.setPhysicsEngineParameter(fixedTimeStep=1.0 / config.physics_hz, numSolverIterations=config.solver_iterations,
-                                    solverResidualThreshold=config.solver_residual, deterministicOverlappingPairs=1)
+        # One stepSimulation call advances a control period in ``substeps`` physics steps: the same
+        # steps as one call each (bit for bit), without a command round trip per physics step.
+        c.setPhysicsEngineParameter(fixedTimeStep=1.0 / config.control_hz, numSubSteps=config.substeps,
+                                    numSolverIterations=config.solver_iterations,
+                                    solverResidualThreshold=config.solver_residual, deterministicOverlappingPairs=1,
+                                    contactBreakingThreshold=config.contact_threshold)
         c.setGravity(0, 0, -9.81)
         plane = c.createCollisionShape(pybullet.GEOM_PLANE)
-        self.floor_id = c.createMultiBody(baseMass=0, baseCollisionShapeIndex=plane)
+        self.floor_id = self._static_body(plane)
         c.changeDynamics(self.floor_id, -1, lateralFriction=config.floor_friction)
-        self.wall_ids = self._build_walls()
+        self.wall_ids = self._build_walls() if walls else []
         flags = pybullet.URDF_USE_IMPLICIT_CYLINDER if config.implicit_cylinder else 0
         x, y, yaw = start_pose
         self.robot_id = c.loadURDF(self.robot.urdf, [x, y, self.robot.axle_height + 0.002],
@@ -103,7 +122,7 @@ class Scene:
         self.collisions = 0
         self._touching = False
         self.extra_bodies: list[int] = []
-        for _ in range(int(0.1 * config.physics_hz)):  # let the robot settle on its wheels
+        for _ in range(math.ceil(0.1 * config.control_hz)):  # let the robot settle on its wheels
             c.stepSimulation()
 
     def _build_walls(self) -> list[int]:
@@ -113,9 +132,13 @@ class Scene:
         mesh = dict(vertices=vertices.tolist(), indices=triangles.ravel().tolist())
         shape = c.createCollisionShape(pybullet.GEOM_MESH, flags=pybullet.GEOM_FORCE_CONCAVE_TRIMESH, **mesh)
         visual = c.createVisualShape(pybullet.GEOM_MESH, **mesh) if self.config.gui else -1
-        body = c.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, baseVisualShapeIndex=visual)
+        body = self._static_body(shape, visual)
         self._seen_by_laser(body)
         return [body]
+
+    def _static_body(self, shape: int, visual: int = -1, **pose) -> int:
+        return self.client.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape, baseVisualShapeIndex=visual,
+                                           useMaximalCoordinates=True, **pose)
 
     def _seen_by_laser(self, body: int) -> None:
         """Put a static body in the laser's filter group; it still collides as a static body."""
@@ -133,13 +156,11 @@ class Scene:
         for joint, mu in zip(self.wheel_joints, (left, right)):
             self.client.changeDynamics(self.robot_id, joint, lateralFriction=mu)
 
-    def step(self, n: int | None = None) -> None:
-        """Advance the physics by ``n`` steps (default: one control period) and count new wall contacts."""
-        n = self.config.substeps if n is None else n
-        step = self._step_simulation
-        for _ in range(n):
-            step()
-        self.steps += n
+    def step(self) -> None:
+        """Advance the physics by one control period (``substeps`` physics steps) and count new
+        wall contacts."""
+        self._step_simulation()
+        self.steps += self.config.substeps
         self.time = self.steps / self.config.physics_hz
         contacts, robot = self._contact_points, self.robot_id
         touching = any(contacts(bodyA=robot, bodyB=b) for b in self.wall_ids) or any(
@@ -177,8 +198,7 @@ class Scene:
         """A static box obstacle (e.g. a temporarily blocked passage); returns its body id."""
         c = self.client
         shape = c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=[*half_extents, WALL_BODY_HEIGHT_M / 2])
-        body = c.createMultiBody(baseMass=0, baseCollisionShapeIndex=shape,
-                                 basePosition=[center[0], center[1], WALL_BODY_HEIGHT_M / 2],
+        body = self._static_body(shape, basePosition=[center[0], center[1], WALL_BODY_HEIGHT_M / 2],
                                  baseOrientation=c.getQuaternionFromEuler([0, 0, yaw]))
         self._seen_by_laser(body)
         self.extra_bodies.append(body)

@@ -58,3 +58,19 @@ def test_every_wall_blocks_rays_and_the_robot(world):
         hits = c.rayTestBatch(starts, ends)
         missed = [i for i, h in enumerate(hits) if h[0] not in scene.wall_ids]
         assert not missed, f"walls without a body: {missed}"
+
+
+def test_a_scene_without_walls_has_the_robot_alone_on_the_floor(corridor):
+    w = corridor.walls[0]
+    (mx, my), a = w.midpoint, w.angle
+    nx, ny = -math.sin(a), math.cos(a)
+    ray = ([mx - 0.3 * nx, my - 0.3 * ny, 1.0], [mx + 0.3 * nx, my + 0.3 * ny, 1.0])
+    for walls, blocked in ((True, True), (False, False)):
+        with Scene(corridor, (3.0, 1.0, 0.0), walls=walls) as scene:
+            assert (scene.client.rayTest(*ray)[0][0] >= 0) is blocked
+            assert bool(scene.wall_ids) is walls
+            scene.set_wheel_speeds(8.0, 8.0)
+            for _ in range(40):  # 2 s at up to 0.28 m/s
+                scene.step()
+            assert scene.pose()[0] > 3.4  # it drives on the floor
+            assert abs(scene.link_position(scene.laser_link)[2] - scene.robot.laser_height) < 0.01
