@@ -8,6 +8,7 @@ goals in narrower places still connect. Lengths in metres.
 
 from __future__ import annotations
 
+import functools
 import heapq
 import math
 
@@ -17,6 +18,8 @@ from shapely.geometry import Point
 from shapely.ops import nearest_points
 
 from .world import FloorPlan
+
+GRAPHS_KEPT = 8  # visibility graphs a process keeps (the most recently used)
 
 
 class VisibilityGraph:
@@ -102,12 +105,15 @@ def path_length(points: np.ndarray) -> float:
 
 
 def visibility_graph(plan: FloorPlan, clearance: float = 0.3, slack: float | None = None) -> VisibilityGraph:
-    """The plan's visibility graph for ``clearance`` (m), cached on the plan."""
+    """The plan's visibility graph for ``clearance`` (m), built once per process for each
+    (plan, clearance, slack) and then shared (plans compare by content)."""
     slack = min(clearance, plan.start.clearance) if slack is None else slack
-    key = ("visibility", round(clearance, 6), round(slack, 6))
-    if key not in plan.cache:
-        plan.cache[key] = VisibilityGraph(plan, clearance, slack)
-    return plan.cache[key]
+    return _graph(plan, round(clearance, 6), round(slack, 6))
+
+
+@functools.lru_cache(maxsize=GRAPHS_KEPT)
+def _graph(plan: FloorPlan, clearance: float, slack: float) -> VisibilityGraph:
+    return VisibilityGraph(plan, clearance, slack)
 
 
 def geodesic_distance(plan: FloorPlan, start: tuple[float, float], goal: tuple[float, float],

@@ -100,7 +100,7 @@ class FloorPlan:
     path: str = ""
     wall_area: Polygon | MultiPolygon = field(default=None, compare=False, repr=False)
     free_space: Polygon | MultiPolygon = field(default=None, compare=False, repr=False)
-    cache: dict = field(default_factory=dict, compare=False, repr=False)  # derived geometry, by key
+    _regions: dict = field(default_factory=dict, init=False, compare=False, repr=False)  # reachable(), by clearance
 
     @property
     def source_names(self) -> tuple[str, ...]:
@@ -128,10 +128,9 @@ class FloorPlan:
         """Where the robot centre can be: free space eroded by ``clearance`` (m), the parts that
         hold a source or come within the success radius of one."""
         clearance = round(float(self.start.clearance if clearance is None else clearance), 6)
-        key = ("reachable", clearance)
-        if key not in self.cache:
-            self.cache[key] = _reachable(self.free_space, self.sources, clearance)
-        return self.cache[key]
+        if clearance not in self._regions:
+            self._regions[clearance] = _reachable(self.free_space, self.sources, clearance)
+        return self._regions[clearance]
 
     def is_reachable(self, xy: tuple[float, float], clearance: float | None = None) -> bool:
         return bool(self.reachable(clearance).covers(Point(xy)))

@@ -29,5 +29,8 @@ def test_path_bends_around_an_l_corner(make_world):
     assert d > math.dist((1, 1), (9, 8))
 
 
-def test_graph_is_cached_on_the_plan(steinman6):
-    assert visibility_graph(steinman6, 0.3) is visibility_graph(steinman6, 0.3)
+def test_graph_is_shared_by_plans_of_the_same_content(steinman6):
+    from ffs_bullet.world import load_world
+
+    assert visibility_graph(steinman6, 0.3) is visibility_graph(load_world("steinman6"), 0.3)
+    assert visibility_graph(steinman6, 0.3) is not visibility_graph(steinman6, 0.4)

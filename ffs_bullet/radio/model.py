@@ -12,12 +12,14 @@ ray), Rayleigh-like (K <= 0 dB) behind 10 dB of walls or more. The shadowing is 
 nothing to shadow it, and the calibration P0 at d0 = 1 m is unshadowed by definition.
 
 The field is a fixed function of position for a (building, source, ``field_seed``), the same in
-every trial; only the sensor's per-reading noise uses the trial's generator. Models are cached
-on ``plan.cache``, so building one costs once per process.
+every trial; only the sensor's per-reading noise uses the trial's generator. :func:`model_for`
+builds a model (its image tree included) once per process for each (walls, source,
+configuration, world name) and hands the same model to every trial after that.
 """
 
 from __future__ import annotations
 
+import functools
 import zlib
 from dataclasses import dataclass
 
@@ -32,6 +34,8 @@ from .materials import C0, complex_permittivity
 from .propagation import RayTracer
 
 CHUNK = 256  # points evaluated at once (bounds the (points x rays x walls) temporaries)
+#: Models a process keeps (the most recently used): a batch worker meets a few worlds and sources.
+MODELS_KEPT = 32
 
 
 @dataclass(frozen=True)
@@ -47,12 +51,12 @@ class FieldParts:
     los_loss_db: np.ndarray
 
 
-def walls_from_plan(plan, cfg: RadioConfig) -> Walls:
-    """The plan's walls as arrays, with each wall's transmission loss from ``cfg``."""
-    material = np.array([MATERIALS.index(w.material) for w in plan.walls], dtype=np.int64)
+def wall_arrays(walls, cfg: RadioConfig) -> Walls:
+    """Walls (:class:`~ffs_bullet.world.Wall`) as arrays, with each one's transmission loss from ``cfg``."""
+    material = np.array([MATERIALS.index(w.material) for w in walls], dtype=np.int64)
     loss = np.array([cfg.wall_loss_db(m) for m in MATERIALS])[material]
-    return Walls(seg=plan.wall_segments.reshape(-1, 4), thickness=np.array([w.thickness for w in plan.walls]),
-                 material=material, loss_db=loss)
+    seg = np.array([[*w.start, *w.end] for w in walls], dtype=float).reshape(-1, 4)
+    return Walls(seg=seg, thickness=np.array([w.thickness for w in walls]), material=material, loss_db=loss)
 
 
 def field_rng(cfg: RadioConfig, world: str, source: str, part: int) -> np.random.Generator:
@@ -125,12 +129,18 @@ class RadioModel:
 
 
 def model_for(plan, source, cfg: RadioConfig) -> RadioModel:
-    """The (cached) model of ``source`` (a :class:`~ffs_bullet.world.Source`) in ``plan``."""
-    key = ("radio", "model", source, cfg)
-    if key not in plan.cache:
-        plan.cache[key] = RadioModel(walls_from_plan(plan, cfg), source.position, source.height, source.power_dbm,
-                                     cfg, world=plan.name, source=source.name)
-    return plan.cache[key]
+    """The model of ``source`` (a :class:`~ffs_bullet.world.Source`) in ``plan``, shared by every
+    caller in this process that asks for the same one. It is found by what it is made of: the
+    plan's walls, the source, ``cfg`` and the plan's name (which seeds the fixed random fields),
+    so a world loaded again, in any trial, reuses it, and two different worlds of one name never
+    share one."""
+    return _model(plan.walls, plan.name, source, cfg)
+
+
+@functools.lru_cache(maxsize=MODELS_KEPT)
+def _model(walls: tuple, world: str, source, cfg: RadioConfig) -> RadioModel:
+    return RadioModel(wall_arrays(walls, cfg), source.position, source.height, source.power_dbm, cfg, world=world,
+                      source=source.name)
 
 
 def measure(power_dbm, rng: np.random.Generator, cfg: RadioConfig, count: int) -> np.ndarray:

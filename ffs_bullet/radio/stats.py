@@ -22,6 +22,7 @@ Definitions (docs/radio.md, "Realism statistics"):
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -32,6 +33,7 @@ SURVEY_CELL_M = 0.6096  # the paper's 2 ft survey cells
 ETA1_M = 1.0  # averaging radius, paper section 4.2
 FINE_STEP_M = 0.05
 EPS_HAT = -0.65  # the paper's lower bound of the multipath factor
+FIELDS_KEPT = 8  # averaged fields a process keeps (the most recently used)
 PROMINENT_DB = 1.0  # a maximum this far above the saddle to higher ground is a basin a noisy searcher feels
 
 
@@ -69,12 +71,10 @@ class AveragedField:
         return self.dbm[i, j]
 
 
+@functools.lru_cache(maxsize=FIELDS_KEPT)
 def averaged_field(model, plan, radius: float = ETA1_M, step: float = FINE_STEP_M) -> AveragedField:
-    """The 1 m-averaged field of ``model`` over ``plan``'s free space (cached on ``plan.cache``)."""
-    key = ("radio", "averaged", model.source_name, tuple(model.source), model.height, model.tx_power_dbm, model.cfg,
-           radius, step)
-    if key in plan.cache:
-        return plan.cache[key]
+    """The 1 m-averaged field of ``model`` over ``plan``'s free space, computed once per process
+    for each (model, plan, radius, step) (models are shared, see :func:`~.model.model_for`)."""
     x, y = _axes(plan.bounds, step)
     gx, gy = np.meshgrid(x, y)
     inside = shapely.contains_xy(plan.free_space, gx, gy)
@@ -86,9 +86,7 @@ def averaged_field(model, plan, radius: float = ETA1_M, step: float = FINE_STEP_
     total, count = _convolve(power, disc), _convolve(inside.astype(float), disc)
     with np.errstate(invalid="ignore", divide="ignore"):
         dbm = np.where(count > 0.5, 10.0 * np.log10(total / np.maximum(count, 1e-12)), np.nan)
-    field = AveragedField(x=x, y=y, dbm=dbm, inside=inside, radius=radius)
-    plan.cache[key] = field
-    return field
+    return AveragedField(x=x, y=y, dbm=dbm, inside=inside, radius=radius)
 
 
 def _convolve(image: np.ndarray, kernel: np.ndarray) -> np.ndarray:

@@ -15,6 +15,7 @@ then all cells.
 from __future__ import annotations
 
 import csv
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,6 +33,7 @@ from .stats import SURVEY_CELL_M, grid_cells
 COLUMNS = ("x_m", "y_m", "source", "rss_dbm")
 RSS_RANGE_DBM = (-150.0, 30.0)
 NEAR_M = (0.5, 3.0)  # distances (m) of the cells the calibration is fitted on
+SURVEYS_KEPT = 8  # surveys a process keeps read (the most recently used)
 
 
 @dataclass(frozen=True)
@@ -77,17 +79,19 @@ def model_survey(plan, sources, cfg, seed: int = 0, spacing: float = SURVEY_CELL
 
 
 def load_survey(path: str | Path, plan) -> dict[str, SurveyCells]:
-    """Read and validate a survey for ``plan``: source name -> :class:`SurveyCells`. Cached on
-    ``plan.cache`` by path, size and modification time."""
+    """Read and validate a survey for ``plan``: source name -> :class:`SurveyCells`. Read once
+    per process for each (file, its size and modification time, plan), then shared."""
     path = Path(path)
     try:
         st = path.stat()
     except OSError:
         raise InputError("survey file not found", source=str(path)) from None
-    key = ("radio", "survey", str(path.resolve()), st.st_size, st.st_mtime_ns)
-    if key not in plan.cache:
-        plan.cache[key] = _group(*_parse(path, plan))
-    return plan.cache[key]
+    return _read(str(path.resolve()), st.st_size, st.st_mtime_ns, plan)
+
+
+@functools.lru_cache(maxsize=SURVEYS_KEPT)
+def _read(path: str, size: int, mtime_ns: int, plan) -> dict[str, SurveyCells]:
+    return _group(*_parse(Path(path), plan))
 
 
 def _fail(path, line: int, column: str | None, message: str):

@@ -7,16 +7,21 @@ import numpy as np
 import pytest
 
 from ffs_bullet.radio import RadioConfig, make_radio_sensor, model_for
-from ffs_bullet.radio.model import measure
+from ffs_bullet.radio.model import RadioModel, measure, wall_arrays
 from ffs_bullet.world import load_world
 
 POINTS = np.array([[2.0, 1.0], [8.5, 1.6], [11.0, 6.0], [29.9, 9.0], [24.0, 17.0]])
 
 
-def test_same_seed_same_field_in_fresh_plans():
-    a = model_for(load_world("steinman6"), load_world("steinman6").source("A"), RadioConfig())
-    plan = load_world("steinman6")
-    b = model_for(plan, plan.source("A"), RadioConfig())
+def _built(plan, name="A", cfg=RadioConfig()):
+    """A model built afresh (not the shared one)."""
+    source = plan.source(name)
+    return RadioModel(wall_arrays(plan.walls, cfg), source.position, source.height, source.power_dbm, cfg,
+                      world=plan.name, source=name)
+
+
+def test_same_seed_same_field_in_fresh_models():
+    a, b = _built(load_world("steinman6")), _built(load_world("steinman6"))
     assert a is not b
     assert np.array_equal(a.power_dbm(POINTS), b.power_dbm(POINTS))
 
@@ -30,10 +35,22 @@ def test_field_seed_changes_the_building_and_sources_differ(steinman6):
     assert not np.allclose(shadow_a, shadow_b)
 
 
-def test_models_are_cached_on_the_plan(steinman6):
+def test_a_model_is_shared_by_content_not_by_name(steinman6):
     cfg = RadioConfig(field_seed=5)
-    assert model_for(steinman6, steinman6.source("B"), cfg) is model_for(steinman6, steinman6.source("B"), cfg)
-    assert ("radio", "model", steinman6.source("B"), cfg) in steinman6.cache
+    shared = model_for(steinman6, steinman6.source("B"), cfg)
+    again = load_world("steinman6")  # a fresh load of the same world: the same model
+    assert model_for(again, again.source("B"), cfg) is shared
+    assert np.array_equal(shared.power_dbm(POINTS), _built(steinman6, "B", cfg).power_dbm(POINTS))
+    # the same name with one wall moved, and the same walls under another name, are other models
+    w = steinman6.walls[0]
+    moved = dataclasses.replace(steinman6, walls=(dataclasses.replace(w, end=(w.end[0], w.end[1] + 0.5)),
+                                                  *steinman6.walls[1:]))
+    renamed = dataclasses.replace(steinman6, name="steinman6-copy")
+    for other in (moved, renamed):
+        model = model_for(other, other.source("B"), cfg)
+        assert model is not shared
+        assert np.array_equal(model.power_dbm(POINTS), _built(other, "B", cfg).power_dbm(POINTS))
+    assert not np.allclose(model_for(renamed, renamed.source("B"), cfg).power_dbm(POINTS), shared.power_dbm(POINTS))
 
 
 def test_same_generator_same_readings(steinman6):

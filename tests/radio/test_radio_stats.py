@@ -1,7 +1,6 @@
 """Realism statistics: the building blocks by hand, and steinman6 within its documented ranges."""
 
 import math
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -64,9 +63,11 @@ def test_log_distance_fit_recovers_the_exponent():
 
 
 def test_disc_average_of_a_constant_field_is_that_constant_up_to_the_walls(steinman6):
-    fake = SimpleNamespace(power_dbm=lambda xy: np.full(len(xy), -50.0), source_name="flat", source=np.zeros(2),
-                           height=1.0, tx_power_dbm=0.0, cfg=None)
-    field = averaged_field(fake, steinman6, radius=1.0, step=0.1)
+    class Flat:  # a model of -50 dBm everywhere
+        def power_dbm(self, xy):
+            return np.full(len(xy), -50.0)
+
+    field = averaged_field(Flat(), steinman6, radius=1.0, step=0.1)
     inside = field.dbm[field.inside]
     assert np.allclose(inside, -50.0, atol=1e-6)
 
