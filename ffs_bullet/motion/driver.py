@@ -64,16 +64,18 @@ class MotionConfig:
 def lane_clearance(position: np.ndarray, heading: float, points: np.ndarray, half_width: float) -> float:
     """Distance (m) ahead of ``position`` along ``heading`` to the first point inside the lane of
     ``half_width`` (m); ``inf`` if the lane is free."""
-    return _clearance(np.asarray(points, dtype=float).reshape(-1, 2) - position, heading, half_width)
+    offsets = np.asarray(points, dtype=float).reshape(-1, 2) - position
+    return float(_clearances(offsets[:, 0], offsets[:, 1], (heading,), half_width)[0])
 
 
-def _clearance(offsets: np.ndarray, heading: float, half_width: float) -> float:
-    """:func:`lane_clearance` of obstacle points given as offsets (m) from the robot."""
-    c, s = math.cos(heading), math.sin(heading)
-    dx, dy = offsets[:, 0], offsets[:, 1]
+def _clearances(dx: np.ndarray, dy: np.ndarray, headings, half_width: float) -> np.ndarray:
+    """:func:`lane_clearance` along each of ``headings`` (rad) of obstacle points at offsets
+    ``dx``, ``dy`` (m) from the robot, all headings in one pass."""
+    c = np.array([[math.cos(h)] for h in headings])
+    s = np.array([[math.sin(h)] for h in headings])
     ahead = dx * c + dy * s
     inside = (ahead > 0) & (np.abs(dy * c - dx * s) < half_width)
-    return float(np.min(ahead, where=inside, initial=math.inf))
+    return np.where(inside, ahead, math.inf).min(axis=1, initial=math.inf)
 
 
 class StepDriver:
@@ -90,7 +92,7 @@ class StepDriver:
         self.omega = 0.0
         self._last = None
         self._points_from = None
-        self._near = np.empty((0, 2))
+        self._near = (np.empty(0), np.empty(0))
 
     def start(self, heading: float, length: float, pose: tuple[float, float, float],
               odometry: tuple[float, float] | None = None) -> None:
@@ -128,40 +130,43 @@ class StepDriver:
             self.active = False
         if not self.active:
             return self._ramp(0.0, 0.0, dt)
-        position = np.array([x, y])
-        offsets = self._nearby(position, points) - position
-        desired = self._desired_heading(offsets)
+        near_x, near_y = self._nearby(x, y, points)
+        dx, dy = near_x - x, near_y - y  # offsets (m) of the nearby obstacle points from the robot
+        # the lane clearances along the commanded heading and along the robot's own, at once
+        clear_heading, clear_ahead = _clearances(dx, dy, (self.heading, yaw), cfg.half_width)
+        desired = self._desired_heading(dx, dy, clear_heading)
         err = wrap_angle(desired - yaw)
         omega = max(-cfg.max_turn_rate, min(cfg.max_turn_rate, cfg.heading_gain * err))
         if abs(err) > cfg.turn_in_place:
             v = 0.0
         else:
-            ahead = _clearance(offsets, yaw, cfg.half_width)
-            room = max(0.0, min(ahead - cfg.robot_radius - 0.03, self.remaining))
+            room = max(0.0, min(clear_ahead - cfg.robot_radius - 0.03, self.remaining))
             v = min(cfg.max_speed * math.cos(err), math.sqrt(2 * cfg.max_accel * room) + 0.02)
         return self._ramp(max(v, 0.0), omega, dt)
 
-    def _nearby(self, position: np.ndarray, points: np.ndarray) -> np.ndarray:
-        """The obstacle points within ``NEARBY_M`` of where the robot was when they came (a new
-        scan is a new array): nothing farther matters to a step, and the robot moves well under
-        a metre between scans."""
+    def _nearby(self, x: float, y: float, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The x and y coordinates (m) of the obstacle points within ``NEARBY_M`` of where the
+        robot (at ``x``, ``y``) was when they came (a new scan is a new array): nothing farther
+        matters to a step, and the robot moves well under a metre between scans."""
         if points is not self._points_from:
             self._points_from = points
-            d = points - position
-            self._near = points[np.einsum("ij,ij->i", d, d) < NEARBY_M ** 2]
+            d = points - np.array([x, y])
+            near = points[np.einsum("ij,ij->i", d, d) < NEARBY_M ** 2]
+            self._near = (near[:, 0].copy(), near[:, 1].copy())
         return self._near
 
-    def _desired_heading(self, offsets: np.ndarray) -> float:
-        """The heading (rad) to drive now, given the nearby obstacle points as offsets (m) from
-        the robot: the commanded one, or along the boundary being followed."""
+    def _desired_heading(self, dx: np.ndarray, dy: np.ndarray, clear_heading: float) -> float:
+        """The heading (rad) to drive now, given the nearby obstacle points as offsets ``dx``,
+        ``dy`` (m) from the robot and the lane clearance along the commanded heading (m): the
+        commanded one, or along the boundary being followed."""
         cfg = self.config
-        if len(offsets) == 0:
+        if len(dx) == 0:
             self.following = 0
             return self.heading
-        blocked = _clearance(offsets, self.heading, cfg.half_width) < cfg.stop_distance
-        dist = np.hypot(offsets[:, 0], offsets[:, 1])
-        i = int(np.argmin(dist))
-        normal = math.atan2(-offsets[i, 1], -offsets[i, 0])  # from the nearest obstacle point to the robot
+        blocked = clear_heading < cfg.stop_distance
+        dist = np.hypot(dx, dy)
+        i = int(dist.argmin())
+        normal = math.atan2(-dy[i], -dx[i])  # from the nearest obstacle point to the robot
         into_obstacle = math.cos(self.heading - normal) < -0.05
         if self.following and not blocked and not into_obstacle:
             self.following = 0

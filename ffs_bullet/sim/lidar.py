@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from operator import itemgetter
 
 import numpy as np
 
 from ..errors import InputError
 from ..observation import LaserScan
 from .scene import LASER_GROUP
+
+_BODY, _FRACTION = itemgetter(0), itemgetter(2)  # fields of a rayTestBatch result
 
 
 @dataclass(frozen=True)
@@ -71,13 +74,11 @@ class Lidar:
         self._ray_to[:, 1] = y + reach * dy
         self._ray_to[:, 2] = z
         results = self._ray_test(self._ray_from, self._ray_to, numThreads=1, collisionFilterMask=LASER_GROUP)
-        body, _, fraction, _, _ = zip(*results)
-        hit = np.array(body) >= 0
-        fraction = np.array(fraction)
-        ranges = np.where(hit, fraction * reach, reach)
+        hit = np.fromiter(map(_BODY, results), dtype=np.int64, count=cfg.beams) >= 0
+        ranges = np.fromiter(map(_FRACTION, results), dtype=float, count=cfg.beams) * reach  # a miss has fraction 1
         if cfg.noise_sigma > 0:
             noisy = ranges + rng.normal(0.0, cfg.noise_sigma, cfg.beams)
-            ranges = np.where(hit, np.clip(noisy, 0.0, reach), ranges)
+            ranges = np.where(hit, np.minimum(np.maximum(noisy, 0.0), reach), ranges)
         bx, by, byaw = believed_pose if believed_pose is not None else (x, y, yaw)
         return LaserScan(origin=(bx, by, byaw), angles=self._angles, ranges=ranges, hit=hit,
                          max_range=reach, time=self.scene.time)

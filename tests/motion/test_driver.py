@@ -61,7 +61,7 @@ def test_only_points_near_the_robot_when_a_scan_arrives_count():
     far = np.array([[0.6, 0.0], [5.0, 0.0]])
     d.start(0.0, 0.4, (0.0, 0.0, 0.0))
     d.update((0.0, 0.0, 0.0), far, 0.05)
-    assert d._near.tolist() == [[0.6, 0.0]]
+    assert [a.tolist() for a in d._near] == [[0.6], [0.0]]  # x and y of the near points
 
 
 def test_a_jittering_pose_estimate_does_not_end_a_step_that_odometry_says_was_not_driven():
