@@ -13,6 +13,7 @@ the last bounce is, so they are tabulated along the aperture once per source.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -89,6 +90,11 @@ class ImageTree:
 
     def __len__(self) -> int:
         return len(self.apex)
+
+    @cached_property
+    def apex_side(self) -> np.ndarray:
+        """``normal . apex - offset`` of every image (m): negative, the apex lies behind its face."""
+        return self.apex[:, 0] * self.normal[:, 0] + self.apex[:, 1] * self.normal[:, 1] - self.offset
 
     def prefix_loss(self, image: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Loss (dB) of the legs before the last bounce of ``image`` at aperture fraction ``t``."""

@@ -66,10 +66,10 @@ class RayTracer:
         if len(self.images):
             rays.append(self._images(xy, dz, los_free))
         amp, length_all, point = (np.concatenate(a) for a in zip(*rays))
-        field = np.empty((n, len(self.wavenumbers)), dtype=complex)
-        for m, k in enumerate(self.wavenumbers):
-            ph = amp * np.exp(-1j * k * length_all)
-            field[:, m] = np.bincount(point, ph.real, n) + 1j * np.bincount(point, ph.imag, n)
+        f = len(self.wavenumbers)
+        ph = (amp[:, None] * np.exp(length_all[:, None] * (-1j * self.wavenumbers))).ravel()  # (rays x f)
+        bins = (point[:, None] * f + np.arange(f)).ravel()  # point i at frequency m: bin i f + m
+        field = (np.bincount(bins, ph.real, n * f) + 1j * np.bincount(bins, ph.imag, n * f)).reshape(n, f)
         return Specular(field=field, los_loss_db=los_loss, los_amp2=los_free**2)
 
     def _free(self, length: np.ndarray) -> np.ndarray:
@@ -81,7 +81,7 @@ class RayTracer:
         im = self.images
         x, y = xy[:, :1], xy[:, 1:]
         s_rx = x * im.normal[:, 0] + y * im.normal[:, 1] - im.offset  # (n, M): > 0 on the lit side
-        s_apex = im.apex[:, 0] * im.normal[:, 0] + im.apex[:, 1] * im.normal[:, 1] - im.offset  # < 0
+        s_apex = im.apex_side  # < 0
         lit = s_rx > 0
         frac = -s_apex / np.where(lit, s_rx - s_apex, -s_apex)
         hx = im.apex[:, 0] + frac * (x - im.apex[:, 0])
