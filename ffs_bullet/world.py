@@ -15,6 +15,7 @@ World names resolve to ``worlds/<name>.yaml`` (the registry of worlds); a path i
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -40,6 +41,7 @@ MIN_WALL_LENGTH_M = 0.01
 #: A search succeeds when the robot is closer than this to the source (m): 2 ft, paper 4.2.
 SUCCESS_RADIUS_M = 0.6096
 MAX_EXTENT_M = 5000.0
+WORLDS_KEPT = 16  # world files a process keeps loaded (the most recently used)
 
 
 @dataclass(frozen=True)
@@ -164,9 +166,20 @@ def world_names() -> list[str]:
 
 
 def load_world(name_or_path: str | Path) -> FloorPlan:
-    """Load and validate a world by name or path; bad input raises a one-line :class:`InputError`."""
+    """Load and validate a world by name or path; bad input raises a one-line :class:`InputError`.
+    A file is read once per process for each (path, size, modification time): plans are
+    immutable, so every trial of a batch worker shares the one it loaded first."""
     path = resolve_world(name_or_path)
-    return parse_world(load_yaml(path), str(path))
+    try:
+        st = path.stat()
+    except OSError:  # let the reader name the problem
+        return parse_world(load_yaml(path), str(path))
+    return _load(str(path), st.st_size, st.st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=WORLDS_KEPT)
+def _load(path: str, size: int, mtime_ns: int) -> FloorPlan:
+    return parse_world(load_yaml(path), path)
 
 
 def parse_world(data, source: str = "<world>") -> FloorPlan:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ffs_bullet.errors import InputError
-from ffs_bullet.world import load_world, sample_starts, world_names
+from ffs_bullet.world import load_world, resolve_world, sample_starts, world_names
 
 from helpers import box_world
 
@@ -103,3 +103,17 @@ def test_sampled_starts_are_reachable_and_far_enough(steinman6):
     assert all(steinman6.is_reachable(tuple(p)) for p in starts[:50])
     again = sample_starts(steinman6, src, 200, np.random.default_rng(3))
     assert np.array_equal(starts, again)
+
+
+def test_a_world_file_is_loaded_once_until_it_changes(tmp_path):
+    import os
+
+    path = tmp_path / "w.yaml"
+    path.write_text(resolve_world("corridor").read_text())
+    first = load_world(path)
+    assert load_world(str(path)) is first
+    text = path.read_text().replace("name: corridor", "name: corridor-edited")
+    path.write_text(text)
+    later = path.stat().st_mtime_ns + 10**9  # a second later, whatever the file system's clock resolution
+    os.utime(path, ns=(later, later))
+    assert load_world(path).name == "corridor-edited"
