@@ -1,7 +1,10 @@
 """The paper's hallway study (section 4.2.2, Fig. 11) in full: steinman6, sources A, B and C,
 50 paired trials each for FFS, GACRW, TGS, chemotaxis and the oracle (750 trials), on 2 worker
 processes. Writes trials.jsonl, summary.json, histogram.png, table.md and table.csv into the
-output folder. Resumable: rerun the same command to finish an interrupted study.
+output folder. Resumable: rerun the same command to finish an interrupted study. At the end it
+prints the study's physics floor: the trials' simulated seconds over the physics-only real-time
+factor (the wheel commands of a few FFS trials replayed open loop, measured just then) over the
+workers, the time the study would take if everything but the physics were free.
 
     python scripts/paper_study.py [--out out/paper_study] [--workers 2] [--seed 2013]
 """
@@ -14,6 +17,7 @@ from pathlib import Path
 
 from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.batch import Batch, run_batch
+from ffs_bullet.experiments.bench import closed_loop_vs_physics
 from ffs_bullet.experiments.study import write_study
 
 CONTROLLERS = ("ffs", "gacrw", "tgs", "chemotaxis", "oracle")
@@ -39,7 +43,20 @@ def main(argv: list[str] | None = None) -> int:
     rate = summary["trials_per_min"]
     print(f"\n{summary['computed']} trials run in {summary['elapsed_s']:.0f} s"
           + (f" ({rate:.1f} trials/min)" if rate else "") + f", {summary['skipped']} resumed; files in {args.out}")
+    if summary["computed"]:
+        print(physics_floor(batch, run, args.workers))
     return 0
+
+
+def physics_floor(batch: Batch, run, workers: int) -> str:
+    """A line on the study's physics floor (module docstring) and this run's time against it."""
+    sim = sum(row.get("sim_time_s") or 0.0 for row in run.rows)
+    rtf = closed_loop_vs_physics(batch.world, "ffs", batch.sources, [batch.seed], batch.settings)["physics_rtf"]
+    floor = sim / rtf / workers
+    line = f"physics floor {floor:.0f} s ({sim:.0f} simulated s / physics-only RTF {rtf:.0f} / {workers} workers)"
+    if run.skipped:
+        return line + "; this run resumed an earlier one, so its time is not compared with the floor"
+    return line + f"; the study took {run.elapsed_s:.0f} s, {run.elapsed_s / floor:.2f} x its floor"
 
 
 if __name__ == "__main__":

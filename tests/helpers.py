@@ -9,3 +9,9 @@ def box_world(width: float = 8.0, height: float = 2.0, **extra) -> dict:
            "sources": [{"name": "A", "position": [width / 2, height / 2]}]}
     doc.update(extra)
     return doc
+
+
+def without_timing(row: dict) -> dict:
+    """A batch row without what depends on the machine's speed (wall time, decision timings)."""
+    info = {k: v for k, v in row.get("info", {}).items() if not k.startswith("decision_ms")}
+    return {**{k: v for k, v in row.items() if k != "wall_time_s"}, "info": info}

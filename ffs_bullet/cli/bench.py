@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import tempfile
 
-from ..experiments.bench import batch_throughput, closed_loop_vs_physics, lidar_scan_ms, peak_rss_mb
+from ..experiments.bench import batch_throughput, closed_loop_vs_physics, lidar_scan_ms, peak_rss_mb, setup_seconds
 from ..experiments.options import add_trial_options, settings_from_args
 from .common import emit_json, parse_names
 
-HELP = "print speed figures: real-time factors, overhead, laser, radio, FFS decisions, throughput, memory"
+HELP = "print speed figures: real-time factors, overhead, set-up, laser, radio, FFS decisions, throughput, memory"
 
 
 def add_arguments(p) -> None:
@@ -29,10 +29,12 @@ def run(args) -> int:
     figures = {"world": args.world, "physics_hz": settings.sim.physics_hz, "control_hz": settings.sim.control_hz}
     ffs = closed_loop_vs_physics(args.world, "ffs", sources, seeds, settings)
     oracle = closed_loop_vs_physics(args.world, "oracle", sources, seeds, settings)
-    figures.update(physics_rtf=ffs["physics_rtf"], closed_loop_rtf=ffs["closed_loop_rtf"],
+    figures.update(physics_rtf=ffs["physics_rtf"], physics_rtf_empty=ffs["physics_rtf_empty"],
+                   closed_loop_rtf=ffs["closed_loop_rtf"],
                    overhead_ratio=ffs["overhead_ratio"], ffs_trial_wall_s_p50=ffs["trial_wall_s_p50"],
                    ffs_decision_ms_p50=ffs["decision_ms_p50"], closed_loop_rtf_oracle=oracle["closed_loop_rtf"],
                    overhead_ratio_oracle=oracle["overhead_ratio"])
+    figures["setup_s"] = setup_seconds(args.world, "ffs", sources, seeds, settings)
     figures["lidar_scan_ms"] = lidar_scan_ms(args.world, settings)
     figures["rss_points_per_s"] = rss_points_per_second(args.world)
     with tempfile.TemporaryDirectory() as folder:
