@@ -240,9 +240,16 @@ class FFSController(Controller):
         """Grid indices of the detected cells whose centres keep the robot's radius from every
         mapped line: where planned paths may run (cached per map version)."""
         if self._roomy[0] != self.map.version:
-            size = self.params.cell_size
+            size, radius, lines = self.params.cell_size, self.task.robot_radius, self.map.lines
             ij = np.column_stack(cell_indices(ids))
-            clear = segment_distances((ij + 0.5) * size, self.map.lines) >= self.task.robot_radius
+            centres = (ij + 0.5) * size
+            # a centre outside every line's bounding box grown by the radius keeps it from all
+            near = np.zeros(len(ij), dtype=bool)
+            for box in np.column_stack([np.minimum(lines[:, :2], lines[:, 2:]) - radius,
+                                        np.maximum(lines[:, :2], lines[:, 2:]) + radius]):
+                near |= ((centres >= box[:2]) & (centres <= box[2:])).all(axis=1)
+            clear = ~near
+            clear[near] = segment_distances(centres[near], lines) >= radius
             self._roomy = (self.map.version, ij[clear])
         return self._roomy[1]
 
