@@ -15,10 +15,9 @@ World names resolve to ``worlds/<name>.yaml`` (the registry of worlds); a path i
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -177,7 +176,7 @@ def load_world(name_or_path: str | Path) -> FloorPlan:
     return _load(str(path), st.st_size, st.st_mtime_ns)
 
 
-@functools.lru_cache(maxsize=WORLDS_KEPT)
+@lru_cache(maxsize=WORLDS_KEPT)
 def _load(path: str, size: int, mtime_ns: int) -> FloorPlan:
     return parse_world(load_yaml(path), path)
 
