@@ -20,7 +20,7 @@ import hashlib
 import json
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +43,7 @@ MIN_WALL_LENGTH_M = 0.01
 #: A search succeeds when the robot is closer than this to the source (m): 2 ft, paper 4.2.
 SUCCESS_RADIUS_M = 0.6096
 MAX_EXTENT_M = 5000.0
+WORLDS_KEPT = 16  # world files a process keeps loaded (the most recently used)
 
 
 @dataclass(frozen=True)
@@ -103,7 +104,7 @@ class FloorPlan:
     path: str = ""
     wall_area: Polygon | MultiPolygon = field(default=None, compare=False, repr=False)
     free_space: Polygon | MultiPolygon = field(default=None, compare=False, repr=False)
-    cache: dict = field(default_factory=dict, compare=False, repr=False)  # derived geometry, by key
+    _regions: dict = field(default_factory=dict, init=False, compare=False, repr=False)  # reachable(), by clearance
 
     @property
     def source_names(self) -> tuple[str, ...]:
@@ -140,10 +141,9 @@ class FloorPlan:
         """Where the robot centre can be: free space eroded by ``clearance`` (m), the parts that
         hold a source or come within the success radius of one."""
         clearance = round(float(self.start.clearance if clearance is None else clearance), 6)
-        key = ("reachable", clearance)
-        if key not in self.cache:
-            self.cache[key] = _reachable(self.free_space, self.sources, clearance)
-        return self.cache[key]
+        if clearance not in self._regions:
+            self._regions[clearance] = _reachable(self.free_space, self.sources, clearance)
+        return self._regions[clearance]
 
     def is_reachable(self, xy: tuple[float, float], clearance: float | None = None) -> bool:
         return bool(self.reachable(clearance).covers(Point(xy)))
@@ -177,9 +177,20 @@ def world_names() -> list[str]:
 
 
 def load_world(name_or_path: str | Path) -> FloorPlan:
-    """Load and validate a world by name or path; bad input raises a one-line :class:`InputError`."""
+    """Load and validate a world by name or path; bad input raises a one-line :class:`InputError`.
+    A file is read once per process for each (path, size, modification time): plans are
+    immutable, so every trial of a batch worker shares the one it loaded first."""
     path = resolve_world(name_or_path)
-    return parse_world(load_yaml(path), str(path))
+    try:
+        st = path.stat()
+    except OSError:  # let the reader name the problem
+        return parse_world(load_yaml(path), str(path))
+    return _load(str(path), st.st_size, st.st_mtime_ns)
+
+
+@lru_cache(maxsize=WORLDS_KEPT)
+def _load(path: str, size: int, mtime_ns: int) -> FloorPlan:
+    return parse_world(load_yaml(path), path)
 
 
 def parse_world(data, source: str = "<world>") -> FloorPlan:

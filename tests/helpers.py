@@ -19,3 +19,9 @@ def truncated_variance(sigma: float, bound: float = math.pi) -> float:
     a = bound / sigma
     n = NormalDist()
     return sigma**2 * (1 - 2 * a * n.pdf(a) / (n.cdf(a) - n.cdf(-a)))
+
+
+def without_timing(row: dict) -> dict:
+    """A batch row without what depends on the machine's speed (wall time, decision timings)."""
+    info = {k: v for k, v in row.get("info", {}).items() if not k.startswith("decision_ms")}
+    return {**{k: v for k, v in row.items() if k != "wall_time_s"}, "info": info}

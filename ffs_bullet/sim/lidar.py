@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from operator import itemgetter
 
 import numpy as np
 
 from ..errors import InputError
 from ..observation import LaserScan
 from .scene import LASER_GROUP
+
+_BODY, _FRACTION = itemgetter(0), itemgetter(2)  # fields of a rayTestBatch result
 
 
 @dataclass(frozen=True)
@@ -77,7 +80,7 @@ class Lidar:
             hit[far], ranges[far] = far_hit, far_ranges
         if cfg.noise_sigma > 0:
             noisy = ranges + rng.normal(0.0, cfg.noise_sigma, cfg.beams)
-            ranges = np.where(hit, np.clip(noisy, 0.0, reach), ranges)
+            ranges = np.where(hit, np.minimum(np.maximum(noisy, 0.0), reach), ranges)
         bx, by, byaw = believed_pose if believed_pose is not None else (x, y, yaw)
         return LaserScan(origin=(bx, by, byaw), angles=self._angles, ranges=ranges, hit=hit,
                          max_range=reach, time=self.scene.time)
@@ -91,6 +94,6 @@ class Lidar:
         ray_from[:, 0], ray_from[:, 1], ray_from[:, 2] = x + start * dx, y + start * dy, z
         ray_to[:, 0], ray_to[:, 1], ray_to[:, 2] = x + end * dx, y + end * dy, z
         results = self._ray_test(ray_from, ray_to, numThreads=1, collisionFilterMask=LASER_GROUP)
-        body, _, fraction, _, _ = zip(*results)
-        hit = np.array(body) >= 0
-        return hit, np.where(hit, start + np.array(fraction) * (end - start), end)
+        hit = np.fromiter(map(_BODY, results), dtype=np.int64, count=n) >= 0
+        fraction = np.fromiter(map(_FRACTION, results), dtype=float, count=n)
+        return hit, np.where(hit, start + fraction * (end - start), end)
