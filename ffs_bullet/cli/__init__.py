@@ -23,6 +23,7 @@ COMMANDS = {
     "record": "record",
     "tune": "tune",
     "bench": "bench",
+    "generate-world": "generate_world",
 }
 
 

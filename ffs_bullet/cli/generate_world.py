@@ -1,0 +1,51 @@
+"""``ffs-bullet generate-world``: seeded floor plans of a kind written as world files."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from ..errors import InputError
+from ..worldgen import KINDS, check_kind, check_seed, generate, write_world
+from .common import emit_json
+
+HELP = "write seeded floor plans (hallway, office, hall) as world files"
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--kind", required=True, help=f"kind of building: {', '.join(KINDS)}")
+    p.add_argument("--seed", type=int, required=True, help="seed of the first world")
+    p.add_argument("--count", type=int, default=1, help="how many worlds: seeds SEED .. SEED+COUNT-1 (default 1)")
+    p.add_argument("--out", required=True, help="output folder (created if missing)")
+    p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+
+
+def run(args) -> int:
+    check_kind(args.kind)
+    check_seed(args.seed)
+    if args.count < 0:
+        raise InputError(f"expected a count >= 0, got {args.count}", key="--count")
+    check_seed(args.seed + max(args.count - 1, 0), key="--count")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise InputError("expected a folder, but this is a file", source=str(out), key="--out")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the folder ({exc.strerror})", source=str(out), key="--out") from None
+    entries = []
+    for seed in range(args.seed, args.seed + args.count):
+        t0 = time.perf_counter()
+        world = generate(args.kind, seed)
+        try:
+            path = write_world(world, out)
+        except OSError as exc:
+            raise InputError(f"cannot write a world file ({exc.strerror})", source=str(out), key="--out") from None
+        entry = {**world.info(path.resolve()), "generate_s": round(time.perf_counter() - t0, 4)}
+        entries.append(entry)
+        if not args.json:
+            print(f"{path}: {entry['area_m2']:.0f} m2, {entry['rooms']} rooms, {entry['doorways']} doorways, "
+                  f"sources {', '.join(s['name'] for s in entry['sources'])} ({entry['generate_s']:.2f} s)")
+    if args.json:
+        emit_json({"worlds": entries})
+    return 0
