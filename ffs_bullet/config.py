@@ -24,6 +24,15 @@ def did_you_mean(name: str, choices: Iterable[str]) -> str:
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
+#: libyaml's safe loader where PyYAML was built with it (the same documents, several times faster).
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def parse_yaml(text: str) -> Any:
+    """Parse YAML text with the safe loader (no arbitrary objects)."""
+    return yaml.load(text, Loader=SAFE_LOADER)
+
+
 def load_yaml(path: str | Path) -> Any:
     """Parse a YAML file, turning I/O and syntax errors into one-line :class:`InputError`."""
     path = Path(path)
@@ -34,7 +43,7 @@ def load_yaml(path: str | Path) -> Any:
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot read file ({exc.__class__.__name__})", source=str(path)) from None
     try:
-        return yaml.safe_load(text)
+        return parse_yaml(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""

@@ -10,18 +10,17 @@ passed. Pure Python and shapely: never imports pybullet.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
+from ..config import did_you_mean, parse_yaml
 from ..errors import InputError
 from ..world import FloorPlan, parse_world
 from . import hall, hallway, office
 from .checks import problem
 from .draws import generator
 from .emit import world_yaml
-from .layout import walls
+from .layout import Layout, walls
 from .sources import PlacedSource, place_sources
 
 #: Kind name -> its generator module (``build(rng) -> Draft | None``).
@@ -35,7 +34,8 @@ MAX_SEED = 2**63 - 1
 
 @dataclass(frozen=True)
 class GeneratedWorld:
-    """One generated world: its YAML ``text``, the loaded ``plan`` and what the JSON reports."""
+    """One generated world: its YAML ``text``, the loaded ``plan``, the ``layout`` it came from and
+    what the JSON reports."""
 
     kind: str
     seed: int
@@ -45,6 +45,7 @@ class GeneratedWorld:
     sources: tuple[PlacedSource, ...]
     facts: dict
     draws: int
+    layout: Layout = field(compare=False, repr=False)
 
     def info(self, file: str | Path | None = None) -> dict:
         """The ``generate-world --json`` entry of this world."""
@@ -58,8 +59,6 @@ class GeneratedWorld:
 
 def check_kind(kind: str, key: str = "--kind") -> str:
     if kind not in KINDS:
-        from ..config import did_you_mean
-
         raise InputError(f"unknown kind '{kind}'{did_you_mean(kind, KINDS)}; expected one of {', '.join(KINDS)}",
                          key=key)
     return kind
@@ -95,9 +94,9 @@ def generate(kind: str, seed: int) -> GeneratedWorld:
                   "The same kind, seed and generator version give this file byte for byte.",
                   draft.summary + "."]
         text = world_yaml(name, header, draft.description, specs, sources)
-        plan = parse_world(yaml.safe_load(text), f"{name}.yaml")
+        plan = parse_world(parse_yaml(text), f"{name}.yaml")
         if problem(plan, sources) is None:
-            return GeneratedWorld(kind, seed, name, text, plan, tuple(sources), draft.facts, draw)
+            return GeneratedWorld(kind, seed, name, text, plan, tuple(sources), draft.facts, draw, draft.layout)
     raise RuntimeError(f"no valid {kind} world in {MAX_DRAWS} draws for seed {seed}")
 
 

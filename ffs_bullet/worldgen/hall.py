@@ -80,6 +80,8 @@ def build(rng: np.random.Generator) -> Draft | None:
 
     keep_clear = _openings(layout, hall)
     pillars = _pillars(rng, layout, hall_box, keep_clear)
+    if not pillars:
+        return None
     furniture = _furniture(rng, layout, hall_box, keep_clear + pillars)
     n_meeting = layout.count("meeting")
     w, h = (hall_box.width - style.shell_t) / 100, (hall_box.height - style.shell_t) / 100
@@ -93,7 +95,8 @@ def build(rng: np.random.Generator) -> Draft | None:
                    f"door frames {style.frame}. Source A is in a side room, hidden from most of the plan.")
     slots = (Slot(("room", "meeting"), hidden=True), Slot(("hall",)), Slot(("corridor", "room", "meeting")))
     return Draft(layout, summary, description, slots, {"rooms": len(rooms), "doorways": doors,
-                                                       "corridor_m": 0.0})
+                                                       "pillars": len(pillars), "obstacles": len(furniture),
+                                                       "corridors": len(corridors)})
 
 
 def _openings(layout: Layout, hall: int) -> list[Box]:

@@ -48,7 +48,10 @@ def _length(vertices, edges) -> int:
 def build(rng: np.random.Generator) -> Draft | None:
     style = draw_style(rng)
     facade = chance(rng, 0.5)
-    clear = cm(rng, *CLEAR_WIDTH_M)
+    # a leg with the shell on one side is clear - (shell - inner) / 2 narrower than one between
+    # offices: draw so that both fall in CLEAR_WIDTH_M
+    excess = (style.shell_t - style.inner_t) / 200 if facade else 0.0
+    clear = cm(rng, CLEAR_WIDTH_M[0], CLEAR_WIDTH_M[1] - excess)
     width = 2 * ((clear + ((style.shell_t + style.inner_t) // 2 if facade else style.inner_t) + 1) // 2)
     shape = pick(rng, SHAPES)
     for _ in range(50):
@@ -64,7 +67,7 @@ def build(rng: np.random.Generator) -> Draft | None:
     inner_sides = {leg.space: [s for s in leg.sides() if not (facade and s == leg.outer)] for leg in legs}
 
     spurs = []
-    for _ in range(int(pick(rng, (0, 1, 2), (0.25, 0.45, 0.30)))):
+    for _ in range(int(pick(rng, (0, 1, 2), (0.15, 0.45, 0.40)))):
         leg = pick(rng, legs, [layout.spaces[g.space].box.area_m2 for g in legs])
         side = pick(rng, inner_sides[leg.space])
         b = layout.spaces[leg.space].box
@@ -121,5 +124,6 @@ def build(rng: np.random.Generator) -> Draft | None:
                    f"the offices {style.inner}, closed doors {style.leaf}. Source A is hidden from most of the "
                    "corridor.")
     slots = (Slot(CORRIDOR_ROLES, hidden=True), Slot(CORRIDOR_ROLES), Slot(CORRIDOR_ROLES))
-    return Draft(layout, summary, description, slots, {"rooms": 0, "doorways": 0, "corridor_m": total / 100})
+    return Draft(layout, summary, description, slots, {"rooms": 0, "doorways": 0, "corridor_m": total / 100,
+                                                       "shape": shape, "branches": len(spurs), "recesses": recesses})
 

@@ -13,7 +13,7 @@ import numpy as np
 from .corridors import add_doors, add_windows, fill_rooms, grown_sides, network, span, transform
 from .draws import chance, cm, draw_style, pick
 from .emit import counted
-from .layout import Draft, Layout, envelope_of, shared_side
+from .layout import Draft, Layout, Space, envelope_of, shared_side
 from .sources import Slot
 
 ROOMS = (4, 16)
@@ -48,6 +48,9 @@ def build(rng: np.random.Generator) -> Draft | None:
     rooms = fill_rooms(rng, layout, loaded, target, meetings)
     if len(rooms) < ROOMS[0]:
         return None
+    if not any(layout.spaces[r].role == "meeting" for r, _ in rooms):  # no meeting room fitted: the largest
+        r = max((r for r, _ in rooms), key=lambda r: layout.spaces[r].box.area_m2)
+        layout.spaces[r] = Space("meeting", layout.spaces[r].box, glass_front=chance(rng, 0.6))
 
     doors = joined = 0
     for r, leg in rooms:
@@ -95,7 +98,8 @@ def build(rng: np.random.Generator) -> Draft | None:
                    "Source A is in a room, hidden from most of the plan.")
     slots = (Slot(ROOM_ROLES, hidden=True), Slot(("corridor", "junction")), Slot(ROOM_ROLES))
     return Draft(layout, summary, description, slots, {"rooms": len(rooms), "doorways": doors,
-                                                       "corridor_m": length})
+                                                       "corridor_m": length, "shape": shape, "meeting_rooms": n_meeting,
+                                                       "joined": joined, "loading": loading})
 
 
 def _back_side(layout: Layout, room: int, corridor: int) -> str:
