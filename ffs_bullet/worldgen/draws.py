@@ -6,6 +6,7 @@ nothing but its kind, its seed and the generator's code.
 
 from __future__ import annotations
 
+import math
 import zlib
 
 import numpy as np
@@ -22,8 +23,8 @@ def generator(kind: str, seed: int) -> np.random.Generator:
 
 
 def cm(rng: np.random.Generator, lo_m: float, hi_m: float) -> int:
-    """A length drawn uniformly in [lo_m, hi_m] metres, in centimetres on the 5 cm grid."""
-    lo, hi = round(lo_m * 100 / GRID_CM), round(hi_m * 100 / GRID_CM)
+    """A length drawn uniformly from the 5 cm grid points in [lo_m, hi_m] metres, in centimetres."""
+    lo, hi = math.ceil(round(lo_m * 100 / GRID_CM, 6)), math.floor(round(hi_m * 100 / GRID_CM, 6))
     return GRID_CM * int(rng.integers(lo, hi + 1))
 
 
@@ -39,12 +40,12 @@ def pick(rng: np.random.Generator, options, weights=None):
 
 def draw_style(rng: np.random.Generator) -> Style:
     """Materials by role: a concrete or brick shell (0.25-0.30 m), drywall (sometimes brick)
-    toward unmodelled offices, drywall partitions (0.10-0.15 m), wooden or metal door frames and
+    toward unmodelled offices, drywall partitions (0.10-0.14 m), wooden or metal door frames and
     closed doors."""
     shell = pick(rng, ("concrete", "brick"), (0.6, 0.4))
     inner = pick(rng, ("drywall", "brick"), (0.8, 0.2))
     return Style(shell=shell, shell_t=int(pick(rng, (25, 30))),
                  inner=inner, inner_t=int(pick(rng, (12, 15)) if inner == "drywall" else pick(rng, (15, 20))),
-                 partition_t=int(pick(rng, (10, 12, 15))),
+                 partition_t=int(pick(rng, (10, 12, 14))),
                  frame=pick(rng, ("wood", "metal"), (0.6, 0.4)),
                  leaf=pick(rng, ("wood", "metal"), (0.6, 0.4)))

@@ -258,7 +258,7 @@ def _cut_doors(layout: Layout, axis: str, coord: int, pieces: list[list]) -> lis
         if line is None or line[:2] != (axis, coord):
             continue
         lo, hi = d.centre - d.width // 2, d.centre + (d.width - d.width // 2)
-        half = style.partition_t // 2
+        half = -(-style.partition_t // 2)  # rounded up: the clear width is never short
         for a, b in ((lo - half - FRAME_CM, lo - half), (hi + half, hi + half + FRAME_CM)):
             pieces = _paint(pieces, a, b, lambda q: [*q[:2], style.frame, *q[3:4], "frame", *q[5:]])
         pieces = _paint(pieces, lo - half, hi + half, lambda q: None)
