@@ -13,7 +13,7 @@ import numpy as np
 from .corridors import add_doors, add_windows, fill_rooms, grown_sides, network, span, transform
 from .draws import chance, cm, draw_style, pick
 from .emit import counted
-from .layout import Draft, Layout, Space, envelope_of, shared_side
+from .layout import Box, Draft, Layout, Space, envelope_of, shared_side
 from .sources import Slot
 
 ROOMS = (4, 16)
@@ -48,6 +48,7 @@ def build(rng: np.random.Generator) -> Draft | None:
     rooms = fill_rooms(rng, layout, loaded, target, meetings)
     if len(rooms) < ROOMS[0]:
         return None
+    _trim(rng, layout, legs, rooms)
     if not any(layout.spaces[r].role == "meeting" for r, _ in rooms):  # no meeting room fitted: the largest
         r = max((r for r, _ in rooms), key=lambda r: layout.spaces[r].box.area_m2)
         layout.spaces[r] = Space("meeting", layout.spaces[r].box, glass_front=chance(rng, 0.6))
@@ -100,6 +101,26 @@ def build(rng: np.random.Generator) -> Draft | None:
     return Draft(layout, summary, description, slots, {"rooms": len(rooms), "doorways": doors,
                                                        "corridor_m": length, "shape": shape, "meeting_rooms": n_meeting,
                                                        "joined": joined, "loading": loading})
+
+
+def _trim(rng: np.random.Generator, layout: Layout, legs: list, rooms: list[tuple[int, int]]) -> None:
+    """Shorten each dead end of a corridor to 0.5-3 m past its last room (3-6 m of corridor from
+    the junction when no room is on it): a corridor as long as its rooms need."""
+    for leg in legs:
+        i = leg.space
+        b = layout.spaces[i].box
+        mine = [layout.spaces[r].box for r, parent in rooms if parent == i]
+        lo, hi = (b.x0, b.x1) if leg.axis == "h" else (b.y0, b.y1)
+        if mine:
+            first = min(r.x0 if leg.axis == "h" else r.y0 for r in mine)
+            last = max(r.x1 if leg.axis == "h" else r.y1 for r in mine)
+        for end in leg.ends:
+            if end in ("W", "S"):
+                lo = first - cm(rng, 0.5, 3.0) if mine else hi - cm(rng, 3.0, 6.0)
+            else:
+                hi = last + cm(rng, 0.5, 3.0) if mine else lo + cm(rng, 3.0, 6.0)
+        box = Box(lo, b.y0, hi, b.y1) if leg.axis == "h" else Box(b.x0, lo, b.x1, hi)
+        layout.spaces[i] = Space("corridor", box)
 
 
 def _back_side(layout: Layout, room: int, corridor: int) -> str:
