@@ -6,19 +6,25 @@ from __future__ import annotations
 from ..config import did_you_mean, load_yaml
 from ..controllers import controller_class
 from ..errors import InputError
-from ..experiments.batch import Batch, run_batch
+from ..experiments.batch import Batch, SuiteBatch, run_batch
 from ..experiments.files import output_dir
 from ..experiments.options import add_trial_options, check_seed, controller_params, settings_from_args
 from ..experiments.study import write_study
+from ..experiments.suite_study import write_suite_study
 from ..world import load_world
-from .common import add_controller, add_json, add_out, add_source, add_workers, add_world, emit_json, parse_names, \
-    sources_of
+from ..worldgen.suite import load_suite, resolve_suite, suite_names
+from .common import DEFAULT_WORLD, add_controller, add_json, add_out, add_source, add_workers, add_world, emit_json, \
+    parse_names, sources_of
 
 HELP = "run paired trials of several controllers in parallel (resumable) and summarise them"
 
 
 def add_arguments(p) -> None:
     add_world(p)
+    p.add_argument("--suite", metavar="NAME|YAML",
+                   help=f"instead of --world and --source, every world and source of a suite: a shipped suite "
+                        f"({', '.join(suite_names())}) or a suite YAML (format: docs/generated-worlds.md); "
+                        "generated worlds are written into OUT/worlds")
     add_controller(p, several=True)
     add_source(p)
     p.add_argument("--trials", type=int, default=50, help="trials per source and controller")
@@ -34,15 +40,26 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    plan = load_world(args.world)
-    sources = sources_of(plan, args.source)
     controllers = parse_names(args.controllers, "--controllers")
-    batch = Batch(world=args.world, controllers=tuple(controllers), sources=tuple(sources), trials=args.trials,
-                  seed=check_seed(args.seed), params=batch_params(controllers, args.params, args.param),
-                  settings=settings_from_args(args))
-    out = output_dir(args.out)
-    result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
-    summary = write_study(out, batch, result)
+    params = batch_params(controllers, args.params, args.param)
+    settings = settings_from_args(args)
+    if args.suite:
+        if args.world != DEFAULT_WORLD or args.source is not None:
+            raise InputError("a suite names its worlds and sources: leave --world and --source out", key="--suite")
+        out = output_dir(args.out)
+        suite = load_suite(resolve_suite(args.suite), out / "worlds")
+        batch = SuiteBatch(suite=suite, controllers=tuple(controllers), trials=args.trials, seed=check_seed(args.seed),
+                           params=params, settings=settings)
+        result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
+        summary = write_suite_study(out, batch, result)
+    else:
+        plan = load_world(args.world)
+        sources = sources_of(plan, args.source)
+        batch = Batch(world=args.world, controllers=tuple(controllers), sources=tuple(sources), trials=args.trials,
+                      seed=check_seed(args.seed), params=params, settings=settings)
+        out = output_dir(args.out)
+        result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
+        summary = write_study(out, batch, result)
     if args.json:
         emit_json(summary)
         return 0

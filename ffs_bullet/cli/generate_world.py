@@ -3,21 +3,21 @@
 from __future__ import annotations
 
 import time
-from pathlib import Path
 
 from ..errors import InputError
+from ..experiments.files import output_dir
 from ..worldgen import KINDS, check_kind, check_seed, generate, write_world
-from .common import emit_json
+from .common import add_json, emit_json
 
 HELP = "write seeded floor plans (hallway, office, hall) as world files"
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--kind", required=True, help=f"kind of building: {', '.join(KINDS)}")
+    p.add_argument("--kind", required=True, metavar="KIND", help=f"kind of building: {', '.join(KINDS)}")
     p.add_argument("--seed", type=int, required=True, help="seed of the first world")
-    p.add_argument("--count", type=int, default=1, help="how many worlds: seeds SEED .. SEED+COUNT-1 (default 1)")
-    p.add_argument("--out", required=True, help="output folder (created if missing)")
-    p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    p.add_argument("--count", type=int, default=1, help="how many worlds: seeds SEED .. SEED+COUNT-1")
+    p.add_argument("--out", metavar="DIR", required=True, help="output folder for the world files (created if need be)")
+    add_json(p)
 
 
 def run(args) -> int:
@@ -26,13 +26,7 @@ def run(args) -> int:
     if args.count < 0:
         raise InputError(f"expected a count >= 0, got {args.count}", key="--count")
     check_seed(args.seed + max(args.count - 1, 0), key="--count")
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise InputError("expected a folder, but this is a file", source=str(out), key="--out")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create the folder ({exc.strerror})", source=str(out), key="--out") from None
+    out = output_dir(args.out)
     entries = []
     for seed in range(args.seed, args.seed + args.count):
         t0 = time.perf_counter()

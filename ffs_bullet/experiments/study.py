@@ -35,16 +35,21 @@ TITLES = {"ffs": "Force field search", "gacrw": "Gradient ascent with correlated
 
 def report(batch: Batch, run: BatchRun, folder: str | Path) -> dict:
     """The batch summary: figures per controller, then what this run did (timings last)."""
-    rows = run.rows
-    walls = {c: [r["wall_time_s"] for r in rows if r.get("controller") == c and r.get("wall_time_s") is not None]
-             for c in batch.controllers}
     return finite({
-        "controllers": summarize(rows, list(batch.controllers), list(batch.sources)),
+        "controllers": summarize(run.rows, list(batch.controllers), list(batch.sources)),
         "world": batch.world, "sources": list(batch.sources), "trials_per_source": batch.trials, "seed": batch.seed,
-        "trials": len(rows), "computed": run.computed, "skipped": run.skipped, "out": str(Path(folder).resolve()),
-        "elapsed_s": run.elapsed_s, "trials_per_min": run.trials_per_min,
-        "trial_wall_s_mean": {c: math.fsum(w) / len(w) if w else None for c, w in walls.items()},
+        **run_facts(run, batch.controllers, folder),
     })
+
+
+def run_facts(run: BatchRun, controllers, folder: str | Path) -> dict:
+    """What this run of a batch did: trials, computed, skipped, the folder, wall time, throughput
+    and the mean wall time of a trial per controller."""
+    walls = {c: [r["wall_time_s"] for r in run.rows if r.get("controller") == c and r.get("wall_time_s") is not None]
+             for c in controllers}
+    return {"trials": len(run.rows), "computed": run.computed, "skipped": run.skipped,
+            "out": str(Path(folder).resolve()), "elapsed_s": run.elapsed_s, "trials_per_min": run.trials_per_min,
+            "trial_wall_s_mean": {c: math.fsum(w) / len(w) if w else None for c, w in walls.items()}}
 
 
 def write_study(folder: str | Path, batch: Batch, run: BatchRun) -> dict:
