@@ -51,7 +51,8 @@ def run(args) -> int:
 
     require_optuna()
     controller = args.controller
-    scenarios = load_scenarios(args.scenarios)
+    out = output_dir(args.out)
+    scenarios = load_scenarios(args.scenarios, out / "worlds")
     space = load_space(controller, args.space)
     grid = parse_grid(args.grid, space) if args.grid else ()
     settings = settings_from_args(args)
@@ -62,7 +63,6 @@ def run(args) -> int:
     if grid and args.trials is not None:
         raise InputError("a grid runs one evaluation per point; leave --trials out", key="--trials")
     trials = len(tuning.grid_points()) if grid else (60 if args.trials is None else args.trials)
-    out = output_dir(args.out)
     evaluated = run_tuning(tuning, out, trials, workers=args.workers, backend=args.backend,
                            progress=not args.no_progress)
     summary = write_report(tuning, out, evaluated, trials)

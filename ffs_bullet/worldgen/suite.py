@@ -58,12 +58,9 @@ class Suite:
     description: str = ""
     path: str = ""
 
-    def world(self, name: str) -> SuiteWorld:
-        for w in self.worlds:
-            if w.name == name:
-                return w
-        names = [w.name for w in self.worlds]
-        raise KeyError(f"'{name}'{did_you_mean(name, names)}")
+    def find(self, name) -> SuiteWorld | None:
+        """The world called ``name``, or None."""
+        return next((w for w in self.worlds if w.name == name), None)
 
     @property
     def kinds(self) -> tuple[str, ...]:
@@ -140,19 +137,25 @@ def _sources_spec(r: Reader, key: str) -> list[str] | None:
     return names
 
 
-def _named(r: Reader, base: Path) -> tuple[str, str, str, None]:
-    """A shipped world's name, or a path (relative to the suite file) that must exist."""
+def named_world(r: Reader, base: Path) -> tuple[str, str]:
+    """The ``world`` of an entry as a TrialSpec takes it and its kind: a shipped world's name as
+    given ("shipped"), or a path resolved against ``base`` that must exist ("file")."""
     text = r.string("world")
     if Path(text).suffix in (".yaml", ".yml") or "/" in text:
         path = Path(text) if Path(text).is_absolute() else base / text
         if not path.is_file():
             r.fail(f"world file not found: {path}", r.child_key("world"))
-        return path.read_text(encoding="utf-8"), str(path.resolve()), FILE, None
+        return str(path.resolve()), FILE
     names = world_names()
     if text not in names:
         r.fail(f"unknown world '{text}'{did_you_mean(text, names)}; shipped worlds: {', '.join(names)} (or give a "
-               "path to a world YAML, or generate: {kind, seed})", r.child_key("world"))
-    return resolve_world(text).read_text(encoding="utf-8"), text, SHIPPED, None
+               "path to a world YAML)", r.child_key("world"))
+    return text, SHIPPED
+
+
+def _named(r: Reader, base: Path) -> tuple[str, str, str, None]:
+    world, kind = named_world(r, base)
+    return resolve_world(world).read_text(encoding="utf-8"), world, kind, None
 
 
 def _generated(r: Reader, worlds_dir: Path) -> tuple[str, str, str, int]:

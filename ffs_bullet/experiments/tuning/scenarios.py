@@ -12,12 +12,24 @@ A scenario is one source of one world. It runs ``starts`` seeded trials, trial i
       - {world: steinman6, sources: [A, C]}
     heldout:                      # optional; no scenario may be in both splits
       - {world: office, sources: [C, D]}
+      - corridor                  # a world alone: all its sources
     objective:                    # optional, see Objective
       statistic: mean
       failure_penalty: 60
     budget: {travel_factor: 30}   # optional: Budget fields for every trial (trial.Budget)
 
 ``world`` is a shipped world's name or a YAML path, relative to the scenario file.
+
+A set may draw its worlds from a suite (:mod:`ffs_bullet.worldgen.suite`) and hold out whole
+worlds: with ``suite: FILE`` (a path relative to the scenario file, or a shipped suite's name),
+an entry may name a world of the suite (its sources default to the suite's), and one split may
+be ``rest``, every world of the suite that the other split does not name::
+
+    suite: ../suites/generated.yaml
+    tuning: [hallway_0, office_0, {world: hall_0, sources: [A]}]
+    heldout: rest
+
+The suite's generated worlds are written into the folder the caller gives (the study's).
 """
 
 from __future__ import annotations
@@ -28,10 +40,11 @@ import statistics
 from dataclasses import dataclass
 from pathlib import Path
 
+from ... import WORLDS_DIR
 from ...config import Reader, did_you_mean, load_yaml
 from ...errors import InputError
-from ... import WORLDS_DIR
-from ...world import load_world, world_names
+from ...world import load_world
+from ...worldgen.suite import Suite, load_suite, named_world, resolve_suite, suite_names
 from ..trial import Budget, TrialSpec
 
 #: The shipped scenario set.
@@ -112,15 +125,16 @@ class ScenarioSet:
                                trial=t) for s in scenarios for t in range(starts))
 
 
-def load_scenarios(path: str | Path) -> ScenarioSet:
-    """Read and validate a scenario file; bad input raises a one-line InputError."""
-    return parse_scenarios(load_yaml(path), str(path), Path(path).resolve().parent)
+def load_scenarios(path: str | Path, worlds_dir: str | Path | None = None) -> ScenarioSet:
+    """Read and validate a scenario file; bad input raises a one-line InputError. A suite's
+    generated worlds are written into ``worlds_dir``."""
+    return parse_scenarios(load_yaml(path), str(path), Path(path).resolve().parent, worlds_dir)
 
 
-def parse_scenarios(data, source: str, base: Path) -> ScenarioSet:
+def parse_scenarios(data, source: str, base: Path, worlds_dir: str | Path | None = None) -> ScenarioSet:
     """Validate a parsed scenario document; relative world paths are taken from ``base``."""
     doc = Reader(data, source)
-    doc.reject_unknown(("name", "description", "starts", "heldout_starts", "tuning", "heldout", "objective",
+    doc.reject_unknown(("name", "description", "suite", "starts", "heldout_starts", "tuning", "heldout", "objective",
                         "budget"))
     name = doc.string("name")
     description = doc.raw("description", "")
@@ -128,23 +142,52 @@ def parse_scenarios(data, source: str, base: Path) -> ScenarioSet:
         doc.fail("expected a string", "description")
     starts = doc.number("starts", low=1, high=MAX_STARTS, integer=True)
     heldout_starts = doc.number("heldout_starts", starts, low=1, high=MAX_STARTS, integer=True)
+    suite = _suite(doc, base, worlds_dir)
+    if doc.raw("tuning", None) == "rest" and doc.raw("heldout", None) == "rest":
+        doc.fail("at most one split can be 'rest'", "heldout")
     seen: dict[tuple[str, str], str] = {}
-    tuning = _split(doc, "tuning", base, seen, required=True)
-    heldout = _split(doc, "heldout", base, seen, required=False)
+    first, second = ("heldout", "tuning") if doc.raw("tuning", None) == "rest" else ("tuning", "heldout")
+    splits = {first: _split(doc, first, base, seen, first == "tuning", suite)}
+    splits[second] = _split(doc, second, base, seen, second == "tuning", suite)
+    tuning, heldout = splits["tuning"], splits["heldout"]
     return ScenarioSet(name=name, tuning=tuning, heldout=heldout, starts=starts, heldout_starts=heldout_starts,
                        objective=_objective(doc), budget=_budget(doc), description=description, path=source)
 
 
-def _split(doc: Reader, key: str, base: Path, seen: dict, required: bool) -> tuple[Scenario, ...]:
+def _suite(doc: Reader, base: Path, worlds_dir) -> Suite | None:
+    if not doc.has("suite"):
+        return None
+    text = doc.string("suite")
+    path = resolve_suite(text if Path(text).is_absolute() or text in suite_names() else base / text)
+    if not path.is_file():
+        doc.fail(f"suite file not found: {path}", "suite")
+    if worlds_dir is None:
+        doc.fail("a scenario set with a suite needs a folder for its generated worlds (the study's)", "suite")
+    return load_suite(path, worlds_dir)
+
+
+def _split(doc: Reader, key: str, base: Path, seen: dict, required: bool, suite: Suite | None) -> tuple[Scenario, ...]:
     if not required and not doc.has(key):
         return ()
+    if doc.raw(key) == "rest":
+        if suite is None:
+            doc.fail("'rest' means the suite's other worlds: name a suite", key)
+        named = {world for world, _ in seen}
+        rest = [w for w in suite.worlds if w.world not in named]
+        if not rest:
+            doc.fail("'rest' is empty: the other split names every world of the suite", key)
+        for w in rest:
+            seen.update({(w.world, s): key for s in w.sources})
+        return tuple(Scenario(world=w.world, source=s, world_name=w.name) for w in rest for s in w.sources)
     out = []
     for i, entry in enumerate(doc.sequence(key, min_len=1)):
-        r = Reader(entry, doc.source, f"{key}[{i}]")
+        r = Reader({"world": entry} if isinstance(entry, str) else entry, doc.source, f"{key}[{i}]")
         r.reject_unknown(("world", "sources"))
-        world = _world(r, base)
+        mine = suite.find(r.raw("world")) if suite is not None else None
+        world = mine.world if mine else named_world(r, base)[0]
         plan = load_world(world)
-        names = r.sequence("sources", min_len=1)
+        default = list(mine.sources) if mine else list(plan.source_names)
+        names = r.sequence("sources", min_len=1) if r.has("sources") else default
         for j, s in enumerate(names):
             where = f"{r.key}.sources[{j}]"
             if not isinstance(s, str) or s not in plan.source_names:
@@ -155,21 +198,6 @@ def _split(doc: Reader, key: str, base: Path, seen: dict, required: bool) -> tup
             seen[world, s] = key
             out.append(Scenario(world=world, source=s, world_name=plan.name))
     return tuple(out)
-
-
-def _world(r: Reader, base: Path) -> str:
-    """A shipped world's name as given, or a path resolved against ``base`` (must exist)."""
-    text = r.string("world")
-    if Path(text).suffix in (".yaml", ".yml") or "/" in text:
-        path = Path(text) if Path(text).is_absolute() else base / text
-        if not path.is_file():
-            r.fail(f"world file not found: {path}", r.child_key("world"))
-        return str(path.resolve())
-    names = world_names()
-    if text not in names:
-        r.fail(f"unknown world '{text}'{did_you_mean(text, names)}; shipped worlds: {', '.join(names)} (or give a "
-               "path to a world YAML)", r.child_key("world"))
-    return text
 
 
 def _objective(doc: Reader) -> Objective:
