@@ -15,7 +15,7 @@ import numpy as np
 from .corridors import add_doors, add_windows, attached, fill_rooms, grown_sides, span
 from .draws import chance, cm, draw_style, pick
 from .emit import counted
-from .layout import SIDES, Box, Draft, Layout, Space, WallSpec, envelope_of, shared_side
+from .layout import ROOM_ROLES, SIDES, Box, Draft, Layout, Space, WallSpec, envelope_of, shared_side
 from .sources import Slot
 
 HALL_M = (10.0, 25.0)
@@ -93,7 +93,7 @@ def build(rng: np.random.Generator) -> Draft | None:
                    f"{counted(len(rooms), 'side room')} ({counted(n_meeting, 'meeting room')}) behind "
                    f"{counted(doors, 'doorway')}. Pillars concrete, shell {style.shell}, partitions drywall, "
                    f"door frames {style.frame}. Source A is in a side room, hidden from most of the plan.")
-    slots = (Slot(("room", "meeting"), hidden=True), Slot(("hall",)), Slot(("corridor", "room", "meeting")))
+    slots = (Slot(ROOM_ROLES, hidden=True), Slot(("hall",)), Slot(("corridor", *ROOM_ROLES)))
     return Draft(layout, summary, description, slots, {"rooms": len(rooms), "doorways": doors,
                                                        "pillars": len(pillars), "obstacles": len(furniture),
                                                        "corridors": len(corridors)})

@@ -13,13 +13,12 @@ import numpy as np
 from .corridors import add_doors, add_windows, fill_rooms, grown_sides, network, span, transform
 from .draws import chance, cm, draw_style, pick
 from .emit import counted
-from .layout import Box, Draft, Layout, Space, envelope_of, shared_side
+from .layout import ROOM_ROLES, Box, Draft, Layout, Space, envelope_of, shared_side
 from .sources import Slot
 
 ROOMS = (4, 16)
 CLEAR_WIDTH_M = (1.8, 2.6)
 DOOR_M = (0.8, 1.2)
-ROOM_ROLES = ("room", "meeting")
 
 
 def build(rng: np.random.Generator) -> Draft | None:

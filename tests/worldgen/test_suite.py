@@ -38,7 +38,7 @@ worlds:
     assert written.read_text() == generate("hall", 2).text
     assert gen.digest == hashlib.sha256(written.read_text().encode()).hexdigest()[:16]
     assert suite.worlds[2].world == str((tmp_path / "mine.yaml").resolve())
-    assert suite.world("office").sources == ("B", "C")
+    assert suite.find("office").sources == ("B", "C") and suite.find("nope") is None
 
 
 @pytest.mark.parametrize("body,needle", [
