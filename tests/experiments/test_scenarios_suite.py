@@ -55,7 +55,7 @@ def test_rest_needs_a_suite_and_a_suite_needs_a_folder(tmp_path):
 def test_shipped_set_holds_out_whole_generated_worlds(tmp_path):
     s = load_scenarios(SHIPPED, tmp_path)
     tuned, held = {x.world_name for x in s.tuning}, {x.world_name for x in s.heldout}
-    assert not tuned & held and len(tuned) == len(held) == 12
+    assert not tuned & held and len(tuned) == 6 and len(held) == 18
     for kind in ("hallway", "office", "hall"):
-        assert sum(w.startswith(kind + "_") for w in held) == 4
+        assert sum(w.startswith(kind + "_") for w in held) == 6
     assert yaml.safe_load(SHIPPED.read_text())["heldout"] == "rest"
