@@ -1,7 +1,8 @@
 """How long generating a world takes, and what the worlds of each kind are like (seeds 0-99).
 
 Prints, per kind, the time per world (median, 95th percentile, max; generation, wall and source
-placement, writing the text, loading it through the project's loader and checking it), the
+placement, writing the text, loading it through the project's loader and checking it) as CPU
+time of this process (what a world costs, whatever else runs on the machine) and as wall time, the
 draws a world needed, and the spread of its size, walls, rooms and doorways; with --figures,
 draws a gallery of plans per kind into docs/figures/.
 
@@ -25,20 +26,25 @@ GALLERY_SEEDS = (0, 1, 2, 3, 4, 5)
 
 
 def stats(kind: str, count: int) -> None:
-    times, rows = [], []
+    times, cpu, rows = [], [], []
     for seed in range(count):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         w = generate(kind, seed)
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
         rows.append((w.draws, w.plan.free_space.area, len(w.plan.walls), w.facts["rooms"], w.facts["doorways"],
                      min(s.visible_share for s in w.sources)))
     draws, area, walls, rooms, doors, hidden = (np.array(c) for c in zip(*rows))
-    p95 = float(np.percentile(times, 95))
-    print(f"{kind:8s} time per world: median {statistics.median(times):.3f} s, p95 {p95:.3f} s, max {max(times):.3f} s"
+    print(f"{kind:8s} per world: CPU {_spread(cpu)}, wall {_spread(times)}"
           f" | draws mean {draws.mean():.2f}, max {draws.max()} | free space {area.min():.0f}-{area.max():.0f} m2"
           f" (median {np.median(area):.0f}) | walls {walls.min()}-{walls.max()} | rooms {rooms.min()}-{rooms.max()}"
           f" | doorways {doors.min()}-{doors.max()} | most hidden source seen from {100 * hidden.mean():.0f} % "
           f"of the free space on average")
+
+
+def _spread(values: list[float]) -> str:
+    return (f"median {statistics.median(values):.3f} s, p95 {float(np.percentile(values, 95)):.3f} s, "
+            f"max {max(values):.3f} s")
 
 
 def gallery(kind: str) -> Path:
