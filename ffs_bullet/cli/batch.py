@@ -46,20 +46,20 @@ def run(args) -> int:
     if args.suite:
         if args.world != DEFAULT_WORLD or args.source is not None:
             raise InputError("a suite names its worlds and sources: leave --world and --source out", key="--suite")
-        out = output_dir(args.out)
+        out = output_dir(args.out)  # generated worlds go into OUT/worlds
         suite = load_suite(resolve_suite(args.suite), out / "worlds")
         batch = SuiteBatch(suite=suite, controllers=tuple(controllers), trials=args.trials, seed=check_seed(args.seed),
                            params=params, settings=settings)
-        result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
-        summary = write_suite_study(out, batch, result)
+        write = write_suite_study
     else:
         plan = load_world(args.world)
         sources = sources_of(plan, args.source)
         batch = Batch(world=args.world, controllers=tuple(controllers), sources=tuple(sources), trials=args.trials,
                       seed=check_seed(args.seed), params=params, settings=settings)
         out = output_dir(args.out)
-        result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
-        summary = write_study(out, batch, result)
+        write = write_study
+    result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
+    summary = write(out, batch, result)
     if args.json:
         emit_json(summary)
         return 0

@@ -146,9 +146,9 @@ def parse_scenarios(data, source: str, base: Path, worlds_dir: str | Path | None
     if doc.raw("tuning", None) == "rest" and doc.raw("heldout", None) == "rest":
         doc.fail("at most one split can be 'rest'", "heldout")
     seen: dict[tuple[str, str], str] = {}
-    first, second = ("heldout", "tuning") if doc.raw("tuning", None) == "rest" else ("tuning", "heldout")
-    splits = {first: _split(doc, first, base, seen, first == "tuning", suite)}
-    splits[second] = _split(doc, second, base, seen, second == "tuning", suite)
+    splits = {}  # a 'rest' split is read last: it is what the other one leaves
+    for key in (("heldout", "tuning") if doc.raw("tuning", None) == "rest" else ("tuning", "heldout")):
+        splits[key] = _split(doc, key, base, seen, key == "tuning", suite)
     tuning, heldout = splits["tuning"], splits["heldout"]
     return ScenarioSet(name=name, tuning=tuning, heldout=heldout, starts=starts, heldout_starts=heldout_starts,
                        objective=_objective(doc), budget=_budget(doc), description=description, path=source)
