@@ -107,4 +107,4 @@ def write_world(world: GeneratedWorld, folder: str | Path) -> Path:
     return path
 
 
-__all__ = ["KINDS", "GENERATOR_VERSION", "GeneratedWorld", "generate", "world_name", "write_world"]
+__all__ = ["GENERATOR_VERSION", "KINDS", "GeneratedWorld", "check_kind", "check_seed", "generate", "world_name", "write_world"]
