@@ -1,7 +1,6 @@
 """Scenario sets over a suite: whole worlds held out, 'rest', suite sources by default."""
 
 import pytest
-import yaml
 
 from ffs_bullet import WORLDS_DIR
 from ffs_bullet.errors import InputError
@@ -55,7 +54,7 @@ def test_rest_needs_a_suite_and_a_suite_needs_a_folder(tmp_path):
 def test_shipped_set_holds_out_whole_generated_worlds(tmp_path):
     s = load_scenarios(SHIPPED, tmp_path)
     tuned, held = {x.world_name for x in s.tuning}, {x.world_name for x in s.heldout}
-    assert not tuned & held and len(tuned) == 6 and len(held) == 18
+    assert not tuned & held and len(tuned) == len(held) == 6
     for kind in ("hallway", "office", "hall"):
-        assert sum(w.startswith(kind + "_") for w in held) == 6
-    assert yaml.safe_load(SHIPPED.read_text())["heldout"] == "rest"
+        assert sum(w.startswith(kind + "_") for w in held) == sum(w.startswith(kind + "_") for w in tuned) == 2
+    assert len(s.heldout) == 18 and all(x.world.startswith(str(tmp_path)) for x in s.heldout)
