@@ -17,10 +17,6 @@ import yaml
 
 from .errors import InputError
 
-#: PyYAML's safe loader, through libyaml where PyYAML was built with it (about 8x faster on a world file).
-_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-
-
 def did_you_mean(name: str, choices: Iterable[str]) -> str:
     """A ``" (did you mean 'x'?)"`` hint for ``name``, or an empty string. Case is compared last:
     a name that differs from a choice only in case (``tau_c``, ``tau_C``) gets that choice, and
@@ -33,6 +29,15 @@ def did_you_mean(name: str, choices: Iterable[str]) -> str:
     return f" (did you mean '{close[0]}'?)" if close and close[0] != text else ""
 
 
+#: libyaml's safe loader where PyYAML was built with it (the same documents, several times faster).
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def parse_yaml(text: str) -> Any:
+    """Parse YAML text with the safe loader (no arbitrary objects)."""
+    return yaml.load(text, Loader=SAFE_LOADER)
+
+
 def load_yaml(path: str | Path) -> Any:
     """Parse a YAML file, turning I/O and syntax errors into one-line :class:`InputError`."""
     path = Path(path)
@@ -43,7 +48,7 @@ def load_yaml(path: str | Path) -> Any:
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"cannot read file ({exc.__class__.__name__})", source=str(path)) from None
     try:
-        return yaml.load(text, Loader=_SAFE_LOADER)
+        return parse_yaml(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""

@@ -26,6 +26,7 @@ COMMANDS = {
     "tune": "tune",
     "bench": "bench",
     "worlds": "worlds",
+    "generate-world": "generate_world",
 }
 
 
