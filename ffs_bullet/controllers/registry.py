@@ -18,6 +18,7 @@ CONTROLLERS = {
     "chemotaxis": "chemotaxis:ChemotaxisController",
     "ga": "ga:GradientAscentController",
     "oracle": "oracle:OracleController",
+    "bayes": "bayes.controller:BayesController",
 }
 
 

@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .belief_plot import belief_title, draw_belief, is_belief  # noqa: E402
 from .plots import draw_plan  # noqa: E402
 
 
@@ -68,8 +69,12 @@ def plot_search(path: str | Path, plan, arrays: dict, meta: dict, snapshots: lis
         draw_plan(ax, plan, free_space=False)
         upto = t <= snap.get("time", np.inf)
         ax.plot(arrays["x"][upto], arrays["y"][upto], color="#1f5fbf", linewidth=1.0, zorder=5)
-        draw_snapshot(ax, snap)
-        ax.set_title(f"step {snap['step']}: d_hat {snap.get('d_hat', float('nan')):.2f} m", fontsize=9)
+        if is_belief(snap):
+            draw_belief(ax, snap)
+            ax.set_title(belief_title(snap), fontsize=9)
+        else:
+            draw_snapshot(ax, snap)
+            ax.set_title(f"step {snap['step']}: d_hat {snap.get('d_hat', float('nan')):.2f} m", fontsize=9)
         ax.legend(loc="upper left", fontsize=7, markerscale=2, ncol=3)
     for ax in axes:
         ax.set_xlim(minx - 0.5, maxx + 0.5)

@@ -7,6 +7,7 @@ from .cells import cell_centres, cell_ids, cell_indices
 from .config import MappingConfig
 from .linemap import LineMap
 from .raycast import synthetic_scan
-from .visibility import visible
+from .visibility import crossing_counts, segment_crossings, visible
 
-__all__ = ["LineMap", "MappingConfig", "cell_centres", "cell_ids", "cell_indices", "synthetic_scan", "visible"]
+__all__ = ["LineMap", "MappingConfig", "cell_centres", "cell_ids", "cell_indices", "crossing_counts", "segment_crossings",
+           "synthetic_scan", "visible"]

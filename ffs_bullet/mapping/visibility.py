@@ -42,6 +42,82 @@ def visible(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, max_distance:
     return out
 
 
+def segment_crossings(a: np.ndarray, b: np.ndarray, lines: np.ndarray, merge: float = 0.0) -> np.ndarray:
+    """Number of ``lines`` (k, 4) that each segment ``a[i]`` -> ``b[i]`` ((n, 2) each, m) crosses,
+    as int64 (n,). A crossing less than ``merge`` (m) along the segment beyond the one before it
+    counts with it: the two faces of one wall, each mapped as a line, are one wall to go
+    through. Exact, every segment against every line (for a few thousand segments)."""
+    a = np.asarray(a, dtype=float).reshape(-1, 2)
+    b = np.asarray(b, dtype=float).reshape(-1, 2)
+    lines = np.asarray(lines, dtype=float).reshape(-1, 4)
+    if not len(lines) or not len(a):
+        return np.zeros(len(a), dtype=np.int64)
+    d = b - a
+    q, e = lines[:, :2], lines[:, 2:] - lines[:, :2]
+    denom = cross(d[:, None, :], e[None, :, :])
+    w = q[None, :, :] - a[:, None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = cross(w, e[None, :, :]) / denom  # along the segment
+        u = cross(w, d[:, None, :]) / denom  # along the line
+    seg, _ = np.nonzero((t > 0) & (t < 1) & (u >= 0) & (u <= 1))
+    at = t[(t > 0) & (t < 1) & (u >= 0) & (u <= 1)] * np.hypot(d[seg, 0], d[seg, 1])
+    if merge > 0 and len(seg):
+        order = np.lexsort((at, seg))
+        seg, at = seg[order], at[order]
+        new = np.ones(len(seg), dtype=bool)
+        new[1:] = (seg[1:] != seg[:-1]) | (np.diff(at) >= merge)
+        seg = seg[new]
+    return np.bincount(seg, minlength=len(a)).astype(np.int64)
+
+
+def crossing_counts(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, merge: float = 0.0,
+                    sector: float = math.radians(0.25)) -> np.ndarray:
+    """:func:`segment_crossings` from one point ``p`` (2,) to very many ``targets`` (n, 2), e.g.
+    a grid of cells, binned by bearing: the bearings around ``p`` are cut into sectors of width
+    ``sector`` (rad), each line is met with the middle ray of each sector it spans, and a target
+    counts the crossings of its sector's ray nearer than itself. Exact but for targets within
+    half a sector of a line end's bearing and targets closer to a line than the sector's width
+    at their range; the work grows with the sectors the lines span plus the targets, not with
+    their product."""
+    p = np.asarray(p, dtype=float).reshape(2)
+    targets = np.asarray(targets, dtype=float).reshape(-1, 2)
+    lines = np.asarray(lines, dtype=float).reshape(-1, 4)
+    if not len(lines) or not len(targets):
+        return np.zeros(len(targets), dtype=np.int64)
+    rel = targets - p
+    distance = np.hypot(rel[:, 0], rel[:, 1])
+    sectors = int(math.ceil(TWO_PI / sector))
+    width = TWO_PI / sectors
+    a, b = lines[:, :2] - p, lines[:, 2:] - p
+    e = b - a
+    offset = cross(a, e)
+    useful = np.abs(offset) > 1e-9 * np.maximum(np.hypot(e[:, 0], e[:, 1]), 1e-12)
+    a, e, offset = a[useful], e[useful], offset[useful]
+    ang_a = np.mod(np.arctan2(a[:, 1], a[:, 0]), TWO_PI)
+    span = np.mod(np.arctan2(a[:, 1] + e[:, 1], a[:, 0] + e[:, 0]) - ang_a, TWO_PI)
+    lo = np.where(span <= math.pi, ang_a, ang_a + span - TWO_PI)  # the line covers [lo, lo + extent]
+    extent = np.where(span <= math.pi, span, TWO_PI - span)
+    first = np.ceil(lo / width - 0.5).astype(np.int64)  # the sectors whose middle ray it spans
+    count = np.maximum(np.floor((lo + extent) / width - 0.5).astype(np.int64) - first + 1, 0)
+    which = np.repeat(np.arange(len(lo)), count)
+    ray_sector = np.repeat(first - (np.cumsum(count) - count), count) + np.arange(count.sum())
+    ray = (ray_sector + 0.5) * width
+    with np.errstate(divide="ignore", invalid="ignore"):
+        at = np.abs(offset[which]) / np.abs(e[which, 0] * np.sin(ray) - e[which, 1] * np.cos(ray))
+    # a target meets the crossings of its sector's ray: as keys sector * reach + range, sorted, a
+    # target's crossings are those between its sector's first key and its own
+    reach = float(distance.max()) + 1.0
+    ok = np.isfinite(at) & (at < reach)
+    key = np.sort(np.mod(ray_sector[ok], sectors) * reach + at[ok])
+    if merge > 0 and len(key):
+        keep = np.ones(len(key), dtype=bool)
+        keep[1:] = (np.diff(key) >= merge) | (np.floor(key[1:] / reach) != np.floor(key[:-1] / reach))
+        key = key[keep]
+    bearing = np.mod(np.arctan2(rel[:, 1], rel[:, 0]), TWO_PI)
+    own = np.minimum(np.floor(bearing / width), sectors - 1) * reach
+    return (np.searchsorted(key, own + distance) - np.searchsorted(key, own)).astype(np.int64)
+
+
 def bearing_pairs(p: np.ndarray, bearings: np.ndarray, lines: np.ndarray):
     """Every (line, ray) pair where the ray from ``p`` at ``bearings`` (rad) meets the line.
 

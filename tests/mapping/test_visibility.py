@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import shapely
 
-from ffs_bullet.mapping import LineMap, synthetic_scan, visible
+from ffs_bullet.mapping import LineMap, crossing_counts, segment_crossings, synthetic_scan, visible
 from ffs_bullet.mapping.geometry import boundary_edges
 
 
@@ -86,3 +86,56 @@ def test_visible_from_validates(room, n):
     m.update(synthetic_scan(room, (2.5, 2.5, 0.0)))
     with pytest.raises(Exception, match="max_distance"):
         m.visible_from((2.5, 2.5), np.zeros((n, 2)), max_distance=-1.0)
+
+
+def crossings_brute(a, b, lines):
+    """Brute force: how many of ``lines`` each segment a[i]-b[i] properly crosses (orientation tests)."""
+    def orient(p, q, r):
+        return np.sign((q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0]))
+    p, q = a[:, None, :], b[:, None, :]
+    c, d = lines[None, :, :2], lines[None, :, 2:]
+    return ((orient(p, q, c) != orient(p, q, d)) & (orient(c, d, p) != orient(c, d, q))).sum(axis=1)
+
+
+def test_segment_crossings_match_brute_force():
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        lines = rng.uniform(-6, 6, (30, 4))
+        a, b = rng.uniform(-8, 8, (500, 2)), rng.uniform(-8, 8, (500, 2))
+        assert np.array_equal(segment_crossings(a, b, lines), crossings_brute(a, b, lines))
+
+
+def test_the_two_faces_of_a_wall_count_once():
+    """A wall mapped as two faces 0.2 m apart is one wall to go through; two walls 2 m apart are two."""
+    faces = np.array([[1.0, -5, 1.0, 5], [1.2, -5, 1.2, 5], [3.2, -5, 3.2, 5]])
+    a = np.zeros((3, 2))
+    b = np.array([[2.0, 0.0], [4.0, 1.0], [0.5, 0.0]])
+    assert segment_crossings(a, b, faces).tolist() == [2, 3, 0]
+    assert segment_crossings(a, b, faces, merge=0.4).tolist() == [1, 2, 0]
+    assert crossing_counts(np.zeros(2), b, faces, merge=0.4).tolist() == [1, 2, 0]
+
+
+def test_binned_crossing_counts_agree_away_from_line_ends():
+    """The sector method gives the exact count for every target farther than a sector from the
+    bearing of every line end and than a sector's width (at its range) from every line."""
+    rng = np.random.default_rng(4)
+    sector = np.radians(0.25)
+    compared = 0
+    for _ in range(10):
+        p = rng.uniform(-5, 5, 2)
+        lines = rng.uniform(-6, 6, (30, 4))
+        targets = rng.uniform(-8, 8, (2000, 2))
+        got = crossing_counts(p, targets, lines, sector=sector)
+        want = crossings_brute(np.broadcast_to(p, targets.shape), targets, lines)
+        rel = targets - p
+        ends = np.concatenate([lines[:, :2], lines[:, 2:]]) - p
+        gap = np.abs(np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0])[:, None]
+                                          - np.arctan2(ends[:, 1], ends[:, 0])[None]))))
+        r = np.hypot(rel[:, 0], rel[:, 1])
+        a, e = lines[:, :2], lines[:, 2:] - lines[:, :2]
+        t = np.clip(np.einsum("nmk,mk->nm", targets[:, None] - a[None], e) / np.einsum("mk,mk->m", e, e), 0, 1)
+        off = np.hypot(*(targets[:, None] - a[None] - t[..., None] * e[None]).transpose(2, 0, 1)).min(axis=1)
+        clear = (gap.min(axis=1) > sector) & (off > 2 * sector * r)
+        assert np.array_equal(got[clear], want[clear])
+        compared += clear.sum()
+    assert compared > 15000

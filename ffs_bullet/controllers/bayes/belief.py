@@ -1,0 +1,101 @@
+"""The belief over the source's cell: prior from the robot's own map, evidence from its readings.
+
+The prior is uniform over where the source could be as far as the robot knows: the cells the
+laser saw free, and with a lower density ``unknown_prior`` the cells it has not seen but could
+reach without crossing a mapped line, within ``margin`` of the seen cells or ``frontier_reach``
+of a frontier (space beyond the frontiers keeps its mass until the map closes it off; a
+corridor that runs on beyond the laser's range may hold the source far down it). Cells within
+``visited_radius`` of a place the robot has been are excluded (the trial would have ended
+there). The posterior over (hypothesis, cell) is prior times evidence; the belief over cells
+marginalises the hypotheses.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import ndimage
+
+from .grid import MapLayers, Window
+
+_FOUR = ndimage.generate_binary_structure(2, 1)
+
+
+class Discs:
+    """The cells within ``radius`` (m) of a growing set of places (where the robot has been), on
+    the current window."""
+
+    def __init__(self, radius: float):
+        self.radius = radius
+        self.places: list[np.ndarray] = []
+        self.window: Window | None = None
+        self.mask = np.zeros(0, dtype=bool)
+
+    def add(self, points: np.ndarray) -> None:
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        self.places.extend(points)
+        if self.window is not None:
+            self._stamp(points)
+
+    def on(self, window: Window) -> np.ndarray:
+        """The mask (flat bool) on ``window``, re-stamped when the window changed."""
+        if window != self.window:
+            self.window = window
+            self.mask = np.zeros(window.count, dtype=bool)
+            if self.places:
+                self._stamp(np.array(self.places))
+        return self.mask
+
+    def forget(self) -> None:
+        self.places.clear()
+        if self.window is not None:
+            self.mask[:] = False
+
+    def _stamp(self, points: np.ndarray) -> None:
+        w = self.window
+        if self.radius <= 0 or not len(points):
+            return
+        reach = int(math.ceil(self.radius / w.size))
+        offsets = np.arange(-reach, reach + 1)
+        di, dj = (a.ravel() for a in np.meshgrid(offsets, offsets, indexing="ij"))
+        ij = np.floor(points / w.size).astype(np.int64)
+        i = (ij[:, :1] + di[None]).ravel()
+        j = (ij[:, 1:] + dj[None]).ravel()
+        flat = w.flat(i, j)
+        centres = np.column_stack([(i + 0.5) * w.size, (j + 0.5) * w.size])
+        near = (flat >= 0) & (np.hypot(*(centres - np.repeat(points, len(di), axis=0)).T) <= self.radius)
+        self.mask[flat[near]] = True
+
+
+def log_prior(window: Window, layers: MapLayers, visited: np.ndarray, margin: float, frontier_reach: float,
+              unknown_prior: float) -> np.ndarray:
+    """Log prior density (flat; -inf where the source cannot be) of the module docstring. A cell
+    a mapped line runs through holds free space on one side of the line: it counts like unseen
+    space when it borders a reachable cell."""
+    known = layers.known & layers.reachable
+    near = _within(window, known, margin) | _within(window, layers.frontier, frontier_reach)
+    beside = layers.blocked & ndimage.binary_dilation(layers.reachable.reshape(window.shape), structure=_FOUR).ravel()
+    out = np.full(window.count, -np.inf)
+    out[((layers.reachable & ~layers.known) | beside) & near] = math.log(unknown_prior)
+    out[known] = 0.0
+    out[visited] = -np.inf
+    return out
+
+
+def _within(window: Window, cells: np.ndarray, distance: float) -> np.ndarray:
+    """The cells whose centres lie within ``distance`` (m) of a centre of ``cells`` (flat masks)."""
+    if not cells.any():
+        return np.zeros(window.count, dtype=bool)
+    return ndimage.distance_transform_edt(~cells.reshape(window.shape)).ravel() * window.size <= distance
+
+
+def posterior(total: np.ndarray, prior: np.ndarray) -> np.ndarray | None:
+    """The normalised joint belief (K, cells) from the evidence ``total`` (K, cells) and the
+    log prior (cells,); None when the prior excludes every cell."""
+    joint = total + prior[None, :]
+    best = float(joint.max()) if joint.size else -np.inf
+    if not math.isfinite(best):
+        return None
+    joint = np.exp(joint - best)
+    return joint / joint.sum()

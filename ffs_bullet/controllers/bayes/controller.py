@@ -1,0 +1,390 @@
+"""Bayesian search: a belief over the source's cell, and moves chosen for what they teach.
+
+Each decision, at the robot's position:
+
+1. fuse the scan into the robot's own line map (:mod:`ffs_bullet.mapping`, as FFS does);
+2. the readings of the step just driven (those taken while driving and the ten here) become one
+   observation, and the evidence gains its term (:mod:`.likelihood`);
+3. the belief is the map's prior times the evidence (:mod:`.belief`), on a grid over the map and
+   the unknown space around it (:mod:`.grid`);
+4. if some reachable place holds at least ``commit_mass`` of the belief within the success
+   radius, the robot goes there (``commit``); otherwise every candidate place within
+   ``horizon`` of geodesic path on the map is scored by the expected drop of the belief's
+   entropy per metre (:mod:`.planner`) and the robot heads for the best (``explore``), keeping
+   its last target while that scores within ``hysteresis`` of the best;
+5. one step of ``step_length`` along the planned path, pulled straight where the map shows no
+   wall, through the motion layer like every controller.
+
+Named ends and remedies: a target the robot does not get 0.2 m closer to in ``patience``
+decisions is given up (``forget_after`` decisions); looping between a few spots gives up the
+target, and ``max_loops`` such loops end the trial (``looping``); a belief with no cell left
+(every place excluded) forgets the visited places once and otherwise ends the trial
+(``belief_empty``); with no passable cell near the robot it steps straight toward the belief's
+best place (``straight``). After a trial :meth:`diagnose` tells how much belief was on the true
+source.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import InputError
+from ...mapping import LineMap, MappingConfig
+from ...observation import Decision, Observation
+from ..base import Controller, TaskInfo
+from ..ffs.planning import heading_along
+from ..params import param
+from .belief import Discs, log_prior, posterior
+from .grid import Window, map_layers, window_around
+from .likelihood import Evidence, LinkModel, NoiseEstimate, Sight, aggregate
+from .planner import capture_mass, distance_field, entropy, information, path_to
+
+#: How much farther (m) than needed the belief's grid grows at once (each growth re-scores every observation).
+GROW_M = 2.0
+#: Cost factor of a path through a cell nearer to a mapped line than the robot's clearance: paths
+#: keep off walls, but a doorway no wider than two cells stays passable.
+TIGHT_COST = 4.0
+
+
+@dataclass(frozen=True)
+class BayesParams:
+    """Parameters of the belief searcher (m, dB, decisions)."""
+
+    exponent_min: float = param(1.0, 0.8, 2.5, help="smallest path-loss exponent hypothesis")
+    exponent_max: float = param(3.0, 1.5, 5.0, help="largest path-loss exponent hypothesis")
+    exponents: int = param(5, 1, 12, integer=True, tunable=False, help="exponent hypotheses, evenly spaced")
+    wall_loss_db: float = param(5.0, 0.0, 20.0, help="loss (dB) of a mapped wall on the straight path")
+    wall_losses: int = param(1, 1, 5, integer=True, tunable=False,
+                             help="wall-loss hypotheses, spread over [wall_loss_db / 2, 2 wall_loss_db]")
+    antenna_height: float = param(0.5, 0.05, 3.0, help="height (m) between the antennas: the least distance")
+    wall_spacing: float = param(5.0, 1.0, 100.0, scale="log",
+                                help="metres of unexplored space on a path that count as one wall")
+    sigma_shadow: float = param(4.0, 0.5, 12.0, help="sd (dB) of the error nearby places share")
+    corr_length: float = param(3.0, 0.3, 30.0, scale="log", help="distance (m) over which that error decorrelates")
+    sigma_fading: float = param(3.0, 0.5, 10.0, help="sd (dB) of one spot's own small-scale fading")
+    fading_length: float = param(0.1, 0.02, 1.0, tunable=False, help="spots this far apart (m) fade independently")
+    dof: float = param(4.0, 1.0, 100.0, scale="log", help="degrees of freedom of the Student-t error")
+    cell_size: float = param(0.4, 0.1, 0.6, tunable=False, help="side (m) of the belief's cells")
+    margin: float = param(3.0, 0.5, 30.0, help="unknown space (m) around the seen free space that holds belief")
+    frontier_reach: float = param(10.0, 1.0, 50.0, help="unknown space (m) beyond a frontier that holds belief")
+    unknown_prior: float = param(0.5, 0.01, 1.0, scale="log",
+                                 help="prior density of the source in unknown space, relative to seen free space")
+    visited_radius: float = param(0.4, 0.0, 0.6, help="cells this close (m) to a visited place hold no source")
+    horizon: float = param(8.0, 2.0, 40.0, help="candidate places up to this geodesic distance (m)")
+    candidate_spacing: float = param(1.0, 0.25, 3.0, tunable=False, help="spacing (m) of candidate places")
+    max_candidates: int = param(12, 4, 200, integer=True, tunable=False, help="candidate places scored per decision")
+    belief_cells: int = param(200, 50, 5000, integer=True, tunable=False,
+                              help="most likely cells a candidate's information is computed on")
+    unknown_cost: float = param(1.5, 1.0, 5.0, help="cost factor of a path through unknown space")
+    commit_mass: float = param(0.5, 0.05, 0.99, help="belief within the success radius that sends the robot there")
+    hysteresis: float = param(1.5, 1.0, 10.0, scale="log", help="keep the last target while its score is within "
+                              "this factor of the best")
+    step_length: float = param(0.488, 0.2, 1.0, help="length (m) of one step")
+    clearance: float = param(0.22, 0.1, 0.5, tunable=False, help="least distance (m) of a planned cell from a mapped line")
+    patience: int = param(6, 2, 100, integer=True, tunable=False,
+                          help="decisions without getting 0.2 m closer to a target before it is given up")
+    forget_after: int = param(40, 1, 1000, integer=True, tunable=False, help="decisions a given-up target stays given up")
+    loop_window: int = param(24, 6, 500, integer=True, tunable=False, help="decisions looked back for looping")
+    loop_visits: int = param(6, 2, 100, integer=True, tunable=False,
+                             help="visits to one spot within the window that count as looping")
+    loop_radius: float = param(0.2, 0.05, 1.0, tunable=False, help="radius (m) of a spot for looping")
+    max_loops: int = param(5, 1, 100, integer=True, tunable=False, help="loops that end the trial")
+
+    def __post_init__(self):
+        if self.exponent_min > self.exponent_max:
+            raise InputError(f"expected exponent_max >= exponent_min ({self.exponent_min}), got {self.exponent_max}",
+                             key="exponent_max")
+
+
+def link_model(p: BayesParams, calibration) -> LinkModel:
+    """The link model of the parameters: every pair of exponent and wall-loss hypotheses."""
+    exponents = np.linspace(p.exponent_min, p.exponent_max, p.exponents) if p.exponents > 1 else \
+        np.array([0.5 * (p.exponent_min + p.exponent_max)])
+    losses = np.geomspace(max(p.wall_loss_db, 0.1) / 2, max(p.wall_loss_db, 0.1) * 2, p.wall_losses) \
+        if p.wall_losses > 1 else np.array([p.wall_loss_db])
+    pairs = list(itertools.product(exponents, losses))
+    return LinkModel(p0_dbm=calibration.p0_dbm, d0=calibration.d0, exponents=tuple(float(n) for n, _ in pairs),
+                     wall_losses=tuple(float(w) for _, w in pairs), height=p.antenna_height,
+                     wall_spacing=p.wall_spacing,
+                     sigma_shadow=p.sigma_shadow, corr_length=p.corr_length, sigma_fading=p.sigma_fading,
+                     fading_length=p.fading_length, dof=p.dof)
+
+
+class BayesController(Controller):
+    name = "bayes"
+    Params = BayesParams
+
+    def reset(self, task: TaskInfo, rng: np.random.Generator) -> None:
+        super().reset(task, rng)
+        if task.calibration is None:
+            raise InputError("the bayes searcher needs the transmitter's calibration (P0 at d0)", key="controller")
+        p = self.params
+        self.model = link_model(p, task.calibration)
+        self.map = LineMap(MappingConfig())
+        self.evidence = Evidence(self.model)
+        self.noise = NoiseEstimate()
+        self.visited = Discs(p.visited_radius)
+        self.window: Window | None = None
+        self._frontier_box = None  # bounds (m) of the last decision's frontier cells
+        self.belief = np.zeros(0)
+        self.visits: list[np.ndarray] = []
+        self.loops = self.restarts = self.given_up_count = 0
+        self.decisions = 0
+        self._var_own = p.sigma_fading ** 2
+        self._target = None  # (mode, xy)
+        self._progress = None  # (target xy, closest distance (m), decisions without progress)
+        self._given_up: list[tuple[np.ndarray, int]] = []
+        self._last: dict = {}
+
+    def decide(self, obs: Observation) -> Decision:
+        p = self.params
+        here = obs.position
+        self.decisions += 1
+        if obs.scan is not None:
+            self.map.update(obs.scan)
+        window = self._window_for(here)
+        layers = map_layers(window, self.map, here, p.clearance)
+        self._frontier_box = _cells_box(window, layers.frontier)
+        sight = Sight(lines=self.map.lines, seen=layers.known | layers.blocked)
+        self._observe(obs, window, sight)
+        joint = posterior(self.evidence.total, self._prior(window, layers))
+        if joint is None:  # every cell the prior allows was dropped from the evidence: score them again
+            self.evidence.evaluate(window, sight)
+            joint = posterior(self.evidence.total, self._prior(window, layers))
+        if joint is None and self.visited.places:  # every place excluded: forget where the robot has been
+            self.visited.forget()
+            self.restarts += 1
+            joint = posterior(self.evidence.total, self._prior(window, layers))
+        if joint is None:
+            return Decision(heading=obs.pose[2], step_length=0.0, mode="belief-empty", done=True, reason="belief_empty")
+        self.belief = joint.sum(axis=0)
+        if self._looping(here):
+            self.loops += 1
+            if self.loops >= p.max_loops:
+                return Decision(heading=obs.pose[2], step_length=0.0, mode="looping", done=True, reason="looping",
+                                info={"looping_at": here.tolist()})
+            self._give_up()
+            self.visits.clear()
+        return self._move(here, window, layers, joint, sight)
+
+    def _prior(self, window: Window, layers) -> np.ndarray:
+        p = self.params
+        return log_prior(window, layers, self.visited.on(window), p.margin, p.frontier_reach, p.unknown_prior)
+
+    # -- observations -------------------------------------------------------------------------
+
+    def _window_for(self, here: np.ndarray) -> Window:
+        """The grid's window: the map and the robot with ``margin`` around them and the last
+        decision's frontier cells with ``frontier_reach`` (at the first decision: the map with
+        ``frontier_reach``), grown by ``GROW_M`` more whenever they come closer to its edge (it
+        never shrinks)."""
+        p = self.params
+        area = self.map.detected
+        x0, y0, x1, y1 = area.bounds if not area.is_empty else (here[0], here[1], here[0], here[1])
+        box = (min(x0, here[0]), min(y0, here[1]), max(x1, here[0]), max(y1, here[1]))
+        reach = p.frontier_reach if self.window is None else p.margin
+        need = _grown(box, reach)
+        if self._frontier_box is not None:
+            need = _union(need, _grown(self._frontier_box, p.frontier_reach))
+        if self.window is not None and self.window.covers(need):
+            return self.window
+        grown = window_around(need, p.cell_size, GROW_M)
+        if self.window is not None:
+            grown = grown.union(self.window)
+        self.window = grown
+        return grown
+
+    def _observe(self, obs: Observation, window: Window, sight: Sight) -> None:
+        """Remember where the robot has been and add the step's readings as one observation."""
+        positions = np.vstack([np.asarray(obs.trail_positions, dtype=float).reshape(-1, 2), obs.position[None]])
+        self.visited.add(positions[np.isfinite(positions).all(axis=1)])
+        rows = [np.asarray(r, dtype=float) for r in obs.trail_rss] + [np.asarray(obs.rss, dtype=float)]
+        for r in rows:
+            self.noise.add(r)
+        seen = aggregate(positions, rows, self.params.fading_length)
+        if seen is None:
+            return
+        xy, z, count, spots = seen
+        self._var_own = self.params.sigma_fading ** 2 / spots + self.noise.sd ** 2 / count
+        self.evidence.add(xy, z, self._var_own, window, sight)
+
+    # -- moves --------------------------------------------------------------------------------
+
+    def _move(self, here: np.ndarray, window: Window, layers, joint: np.ndarray, sight: Sight) -> Decision:
+        p = self.params
+        belief = self.belief
+        passable = layers.reachable
+        starts, offsets = self._starts(here, window, passable)
+        capture = capture_mass(window, belief, self.task.success_radius)
+        if not len(starts):
+            return self._straight(here, window, capture, "straight")
+        cost = np.where(layers.known, 1.0, p.unknown_cost) * np.where(layers.roomy, 1.0, TIGHT_COST)
+        dist, pred = distance_field(window, passable, cost, starts, offsets)
+        away = np.hypot(*(window.centres - here).T) >= 0.25
+        open_cells = passable & away & np.isfinite(dist) & ~self._given_up_mask(window)
+        if not open_cells.any():
+            return self._straight(here, window, capture, "straight")
+        s = entropy(belief)
+        best = int(np.argmax(np.where(open_cells, capture, -1.0)))
+        info = {"entropy": s, "capture": float(capture[best]), "exponent": self._exponent(joint)}
+        if capture[best] >= p.commit_mass:
+            mode, target = "commit", best
+        else:
+            mode, target = "explore", self._explore(window, joint, capture, dist, open_cells, s, best, sight)
+        xy = window.centres[target]
+        self._track_progress(xy, here, mode)
+        self._target = (mode, xy.copy())
+        path = window.centres[path_to(pred, target)]
+        heading = heading_along(np.vstack([path, xy]), here, self.map.visible_from, 2 * p.step_length)
+        step = min(p.step_length, float(dist[target])) if mode == "commit" else p.step_length
+        self._last = {"target": xy.tolist(), "mode": mode, "path": path, **info}
+        return Decision(heading=heading, step_length=max(step, 0.05), target=(float(xy[0]), float(xy[1])), mode=mode,
+                        info=info)
+
+    def _explore(self, window: Window, joint: np.ndarray, capture: np.ndarray, dist: np.ndarray,
+                 open_cells: np.ndarray, s: float, best: int, sight: Sight) -> int:
+        """The candidate place of highest expected entropy drop per metre (the last target while
+        it scores within ``hysteresis`` of the best)."""
+        p = self.params
+        lattice = max(1, round(p.candidate_spacing / window.size))
+        i = np.repeat(np.arange(window.i0, window.i0 + window.ni), window.nj)
+        j = np.tile(np.arange(window.j0, window.j0 + window.nj), window.ni)
+        near = open_cells & (dist <= p.horizon) & (i % lattice == 0) & (j % lattice == 0)
+        candidates = np.flatnonzero(near)
+        if len(candidates) > p.max_candidates:
+            by_distance = candidates[np.argsort(dist[candidates], kind="stable")]
+            candidates = by_distance[np.linspace(0, len(by_distance) - 1, p.max_candidates).round().astype(int)]
+        last = self._last_cell(window, open_cells)
+        candidates = np.unique(np.concatenate([candidates, [best], [last] if last >= 0 else []]).astype(np.int64))
+        belief = self.belief
+        top = np.argpartition(-belief, p.belief_cells)[:p.belief_cells] if len(belief) > p.belief_cells else \
+            np.arange(len(belief))
+        top = np.sort(top[belief[top] > 0])
+        sub = joint[:, top]
+        sub = sub / sub.sum()
+        # the readings taken on the way average the fading of every spot passed: the farther the
+        # place, the closer the observation there comes to the local mean power
+        var_own = self._var_own * p.step_length / np.maximum(dist[candidates], p.step_length)
+        taught = information(self.evidence, sub, top, window.centres[candidates], sight, var_own)
+        gains = capture[candidates] * s + (1.0 - capture[candidates]) * taught
+        scores = gains / (dist[candidates] + p.step_length)
+        pick = int(np.argmax(scores))
+        if last >= 0:
+            k = int(np.searchsorted(candidates, last))
+            if scores[k] * p.hysteresis >= scores[pick]:
+                pick = k
+        return int(candidates[pick])
+
+    def _last_cell(self, window: Window, open_cells: np.ndarray) -> int:
+        """The cell of the last target, if it is still open and not reached (else -1)."""
+        if self._target is None:
+            return -1
+        k = int(window.cell_of(self._target[1])[0])
+        return k if k >= 0 and open_cells[k] else -1
+
+    def _starts(self, here: np.ndarray, window: Window, passable: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Passable cells within a metre of the robot that it sees, and their distances (m)."""
+        reach = int(math.ceil(1.0 / window.size))
+        i, j = (int(v) for v in np.floor(here / window.size))
+        di, dj = (a.ravel() for a in np.meshgrid(np.arange(-reach, reach + 1), np.arange(-reach, reach + 1),
+                                                  indexing="ij"))
+        flat = window.flat(i + di, j + dj)
+        flat = flat[flat >= 0]
+        flat = flat[passable[flat]]
+        if not len(flat):
+            return flat, np.empty(0)
+        centres = window.centres[flat]
+        gap = np.hypot(*(centres - here).T)
+        ok = (gap <= 1.0) & self.map.visible_from(here, centres)
+        return flat[ok], gap[ok]
+
+    def _straight(self, here: np.ndarray, window: Window, capture: np.ndarray, mode: str) -> Decision:
+        """A step straight toward the place of most capture mass (no path on the map)."""
+        xy = window.centres[int(np.argmax(capture))]
+        heading = math.atan2(xy[1] - here[1], xy[0] - here[0])
+        self._last = {"target": xy.tolist(), "mode": mode, "path": np.empty((0, 2))}
+        return Decision(heading=heading, step_length=self.params.step_length, target=(float(xy[0]), float(xy[1])),
+                        mode=mode)
+
+    def _exponent(self, joint: np.ndarray) -> float:
+        """The belief's mean path-loss exponent."""
+        return float(joint.sum(axis=1) @ np.asarray(self.model.exponents))
+
+    # -- remedies -----------------------------------------------------------------------------
+
+    def _track_progress(self, target: np.ndarray, here: np.ndarray, mode: str) -> None:
+        """Give up a target the robot does not get 0.2 m closer to in ``patience`` decisions."""
+        dist = float(np.hypot(*(target - here)))
+        same = self._progress is not None and np.hypot(*(target - self._progress[0])) <= 2 * self.params.step_length
+        if not same or dist < self._progress[1] - 0.2:
+            self._progress = (target, dist, 0)
+            return
+        self._progress = (self._progress[0], self._progress[1], self._progress[2] + 1)
+        if self._progress[2] >= self.params.patience:
+            self._give_up()
+
+    def _give_up(self) -> None:
+        """Give up the current target for ``forget_after`` decisions."""
+        if self._target is not None:
+            self._given_up.append((self._target[1].copy(), self.decisions))
+            self.given_up_count += 1
+        self._target = None
+        self._progress = None
+
+    def _given_up_mask(self, window: Window) -> np.ndarray:
+        """Cells within a step of a target given up less than ``forget_after`` decisions ago."""
+        p = self.params
+        self._given_up = [(xy, t) for xy, t in self._given_up if self.decisions - t < p.forget_after]
+        near = Discs(p.step_length)
+        near.add(np.array([xy for xy, _ in self._given_up]))
+        return near.on(window)
+
+    def _looping(self, here: np.ndarray) -> bool:
+        p = self.params
+        self.visits.append(here.copy())
+        del self.visits[:-p.loop_window]
+        if len(self.visits) < p.loop_visits:
+            return False
+        d = np.asarray(self.visits) - here
+        return int((np.einsum("ij,ij->i", d, d) < p.loop_radius ** 2).sum()) >= p.loop_visits
+
+    # -- reports ------------------------------------------------------------------------------
+
+    def diagnose(self, source_position) -> dict:
+        """How much belief was on the true source at the last decision (after the trial)."""
+        out = {"loops": self.loops, "restarts": self.restarts, "given_up": self.given_up_count,
+               "observations": len(self.evidence.readings)}
+        if self.window is None or not len(self.belief):
+            return out
+        near = np.hypot(*(self.window.centres - np.asarray(source_position)).T) <= self.task.success_radius
+        out["belief_at_source"] = float(self.belief[near].sum())
+        return out
+
+    def snapshot(self) -> dict:
+        """The belief, the map and the target at the latest decision (for figures)."""
+        if not self._last or self.window is None:
+            return {}
+        w = self.window
+        return {"belief": self.belief.reshape(w.shape).astype(np.float32), "origin": list(w.origin),
+                "cell_size": w.size, "lines": self.map.lines.copy(), **self._last}
+
+
+def _grown(box, by: float):
+    return box[0] - by, box[1] - by, box[2] + by, box[3] + by
+
+
+def _union(a, b):
+    return min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3])
+
+
+def _cells_box(window: Window, cells: np.ndarray):
+    """Bounds (m) of the centres of ``cells`` (flat mask), None without any."""
+    at = np.flatnonzero(cells)
+    if not len(at):
+        return None
+    xy = window.centres[at]
+    return float(xy[:, 0].min()), float(xy[:, 1].min()), float(xy[:, 0].max()), float(xy[:, 1].max())

@@ -1,0 +1,216 @@
+"""The belief's grid: square cells over the robot's own map and the unknown space around it.
+
+Cell (i, j) of side ``size`` (m) covers [i size, (i + 1) size) x [j size, (j + 1) size), as the
+mapping layer's cells do (:mod:`ffs_bullet.mapping.cells`), so the detected cells of S_k index
+it directly. A :class:`Window` is the block of cells i0 <= i < i0 + ni, j0 <= j < j0 + nj held
+in flat arrays (row-major, flat index (i - i0) nj + (j - j0)). What the map says about each cell
+(:func:`map_layers`): a line of L_k runs through it (``blocked``), the laser saw it free
+(``known``), it keeps the robot's radius from every line (``roomy``), it can be reached from the
+robot's cell without crossing a line (``reachable``, 4-connected, so a line drawn as an
+8-connected chain of cells closes the way) and it is a frontier: a reachable known cell next to
+a reachable unknown one (Yamauchi's frontier cells). Pure numpy and scipy; never reads the world.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from scipy import ndimage
+
+from ...mapping import cell_indices
+from ...mapping.cells import CellGrid
+from ..ffs.equations import segment_distances
+
+_FOUR = ndimage.generate_binary_structure(2, 1)
+
+
+@dataclass(frozen=True)
+class Window:
+    """Cells i0 <= i < i0 + ni, j0 <= j < j0 + nj of side ``size`` (m)."""
+
+    size: float
+    i0: int
+    j0: int
+    ni: int
+    nj: int
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.ni, self.nj
+
+    @property
+    def count(self) -> int:
+        return self.ni * self.nj
+
+    @property
+    def origin(self) -> tuple[float, float]:
+        """The lower-left corner (m) of cell (i0, j0)."""
+        return self.i0 * self.size, self.j0 * self.size
+
+    @cached_property
+    def centres(self) -> np.ndarray:
+        """Centres (count, 2) in m, in flat order (read-only)."""
+        i = np.repeat(np.arange(self.i0, self.i0 + self.ni), self.nj)
+        j = np.tile(np.arange(self.j0, self.j0 + self.nj), self.ni)
+        out = np.column_stack([(i + 0.5) * self.size, (j + 0.5) * self.size])
+        out.flags.writeable = False
+        return out
+
+    def flat(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        """Flat indices of cells (i, j), -1 outside the window."""
+        i, j = np.asarray(i) - self.i0, np.asarray(j) - self.j0
+        inside = (i >= 0) & (i < self.ni) & (j >= 0) & (j < self.nj)
+        return np.where(inside, i * self.nj + j, -1)
+
+    def cell_of(self, xy: np.ndarray) -> np.ndarray:
+        """Flat indices of the cells holding points ``xy`` (n, 2) in m, -1 outside."""
+        ij = np.floor(np.asarray(xy, dtype=float).reshape(-1, 2) / self.size).astype(np.int64)
+        return self.flat(ij[:, 0], ij[:, 1])
+
+    def covers(self, bounds) -> bool:
+        """Whether the window holds every cell of the box ``bounds`` (xmin, ymin, xmax, ymax) in m."""
+        xmin, ymin, xmax, ymax = bounds
+        s = self.size
+        return (math.floor(xmin / s) >= self.i0 and math.floor(ymin / s) >= self.j0
+                and math.floor(xmax / s) < self.i0 + self.ni and math.floor(ymax / s) < self.j0 + self.nj)
+
+    def union(self, other: "Window") -> "Window":
+        """The smallest window holding both (same cell size)."""
+        i0, j0 = min(self.i0, other.i0), min(self.j0, other.j0)
+        i1, j1 = max(self.i0 + self.ni, other.i0 + other.ni), max(self.j0 + self.nj, other.j0 + other.nj)
+        return Window(self.size, i0, j0, i1 - i0, j1 - j0)
+
+    def index_in(self, other: "Window") -> np.ndarray:
+        """For each cell of ``other``, its flat index here (-1 where this window has no such cell)."""
+        i = np.repeat(np.arange(other.i0, other.i0 + other.ni), other.nj)
+        j = np.tile(np.arange(other.j0, other.j0 + other.nj), other.ni)
+        return self.flat(i, j)
+
+
+def window_around(bounds, size: float, margin: float) -> Window:
+    """The window of cells of ``size`` (m) covering ``bounds`` grown by ``margin`` (m) on every side."""
+    xmin, ymin, xmax, ymax = bounds
+    i0, j0 = math.floor((xmin - margin) / size), math.floor((ymin - margin) / size)
+    i1, j1 = math.floor((xmax + margin) / size), math.floor((ymax + margin) / size)
+    return Window(float(size), i0, j0, i1 - i0 + 1, j1 - j0 + 1)
+
+
+@dataclass(frozen=True)
+class MapLayers:
+    """What the robot's map says about each cell of a window (flat bool arrays)."""
+
+    blocked: np.ndarray
+    known: np.ndarray
+    roomy: np.ndarray
+    reachable: np.ndarray
+    frontier: np.ndarray
+
+
+def map_layers(window: Window, line_map, here: np.ndarray, clearance: float) -> MapLayers:
+    """The layers of :class:`MapLayers` for ``window`` from a :class:`~ffs_bullet.mapping.LineMap`,
+    the robot at ``here`` (m); ``clearance`` (m) is the least distance of a roomy cell's centre
+    from every line."""
+    lines = line_map.lines
+    blocked = line_cells(window, lines)
+    known = np.zeros(window.count, dtype=bool)
+    _, ids = line_map.detected_cells(window.size)
+    if len(ids):
+        at = window.flat(*cell_indices(ids))
+        known[at[at >= 0]] = True
+    open_cells = ~blocked
+    roomy = open_cells.copy()
+    # a line runs within a quarter cell of the blocked cells, so a cell k cells from every blocked
+    # one keeps (k - 3/4) cells from every line: only nearer cells need their distances
+    ring = max(1, int(math.ceil(clearance / window.size + 0.75)) - 1)
+    near = ndimage.binary_dilation(blocked.reshape(window.shape), iterations=ring)
+    band = np.flatnonzero(near.ravel() & open_cells)
+    if len(band) and len(lines):
+        roomy[band] = segment_distances(window.centres[band], lines) >= clearance
+    known &= open_cells
+    reachable = reachable_from(window, open_cells, here)
+    unknown = (reachable & ~known).reshape(window.shape)
+    frontier = known & reachable & ndimage.binary_dilation(unknown, structure=_FOUR).ravel()
+    return MapLayers(blocked=blocked, known=known, roomy=roomy, reachable=reachable, frontier=frontier)
+
+
+def line_cells(window: Window, lines: np.ndarray) -> np.ndarray:
+    """Flat mask of the cells that a line of ``lines`` (k, 4) in m passes through, drawn as
+    8-connected chains (:meth:`~ffs_bullet.mapping.cells.CellGrid.mark_along`)."""
+    out = np.zeros(window.count, dtype=bool)
+    if not len(lines):
+        return out
+    raster = CellGrid(window.size)
+    raster.mark_along(np.asarray(lines, dtype=float).reshape(-1, 4))
+    ii, jj = np.nonzero(raster.mask)
+    at = window.flat(ii + raster.i0, jj + raster.j0)
+    out[at[at >= 0]] = True
+    return out
+
+
+def reachable_from(window: Window, open_cells: np.ndarray, here: np.ndarray) -> np.ndarray:
+    """Flat mask of the open cells 4-connected to the open cell nearest to ``here`` (m)."""
+    labels, _ = ndimage.label(open_cells.reshape(window.shape), structure=_FOUR)
+    labels = labels.ravel()
+    start = nearest_open(window, open_cells, here)
+    if start < 0:
+        return np.zeros(window.count, dtype=bool)
+    return labels == labels[start]
+
+
+def nearest_open(window: Window, open_cells: np.ndarray, here: np.ndarray, reach: int = 3) -> int:
+    """Flat index of the open cell whose centre is nearest to ``here`` (m) among the cells at most
+    ``reach`` cells away from its own, -1 if there is none."""
+    i, j = (int(v) for v in np.floor(np.asarray(here, dtype=float) / window.size))
+    di, dj = np.meshgrid(np.arange(-reach, reach + 1), np.arange(-reach, reach + 1), indexing="ij")
+    flat = window.flat(i + di.ravel(), j + dj.ravel())
+    ok = flat >= 0
+    flat = flat[ok]
+    flat = flat[open_cells[flat]]
+    if not len(flat):
+        return -1
+    centres = window.centres[flat]
+    return int(flat[np.argmin(np.hypot(*(centres - here).T))])
+
+
+def unknown_lengths(window: Window, seen: np.ndarray, p: np.ndarray, targets: np.ndarray,
+                    sector: float = math.radians(1.0)) -> np.ndarray:
+    """Length (m) of the straight path from ``p`` to each of ``targets`` (n, 2) that runs through
+    cells not ``seen`` (flat mask; cells outside the window count as not seen), by sectors of
+    ``sector`` (rad): each sector's middle ray is sampled every cell from ``p``, and a target
+    takes its sector's unseen length up to its own range."""
+    p = np.asarray(p, dtype=float).reshape(2)
+    rel = np.asarray(targets, dtype=float).reshape(-1, 2) - p
+    if not len(rel):
+        return np.zeros(0)
+    r = np.hypot(rel[:, 0], rel[:, 1])
+    step = window.size
+    sectors = int(math.ceil(2 * math.pi / sector))
+    width = 2 * math.pi / sectors
+    samples = int(r.max() / step) + 1
+    angle = (np.arange(sectors) + 0.5) * width
+    along = (np.arange(samples) + 0.5) * step
+    xy = p + along[None, :, None] * np.stack([np.cos(angle), np.sin(angle)], axis=1)[:, None, :]
+    at = window.cell_of(xy.reshape(-1, 2))
+    unseen = (at < 0) | ~seen[np.maximum(at, 0)]
+    before = np.cumsum(unseen.reshape(sectors, samples), axis=1) * step  # unseen length up to each sample
+    own = np.minimum(np.floor(np.mod(np.arctan2(rel[:, 1], rel[:, 0]), 2 * math.pi) / width), sectors - 1)
+    k = np.floor(r / step - 0.5).astype(np.int64)  # the last sample short of the target
+    return np.where(k >= 0, before[own.astype(np.int64), np.maximum(k, 0)], 0.0)
+
+
+def unknown_along(window: Window, seen: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Length (m) of each segment ``a[i]`` -> ``b[i]`` ((n, 2), m) through cells not ``seen``
+    (flat mask; outside the window: not seen), sampled about once a cell."""
+    a, b = np.asarray(a, dtype=float).reshape(-1, 2), np.asarray(b, dtype=float).reshape(-1, 2)
+    if not len(a):
+        return np.zeros(0)
+    length = np.hypot(*(b - a).T)
+    count = np.ceil(length / window.size).astype(np.int64) + 1
+    segment = np.repeat(np.arange(len(a)), count)
+    t = (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count) + 0.5) / count[segment]
+    at = window.cell_of(a[segment] + t[:, None] * (b - a)[segment])
+    unseen = (at < 0) | ~seen[np.maximum(at, 0)]
+    return np.bincount(segment, weights=unseen, minlength=len(a)) / count * length
