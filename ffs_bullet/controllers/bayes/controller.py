@@ -77,13 +77,15 @@ class BayesParams:
     horizon: float = param(8.0, 2.0, 40.0, help="candidate places up to this geodesic distance (m)")
     candidate_spacing: float = param(1.0, 0.25, 3.0, tunable=False, help="spacing (m) of candidate places")
     max_candidates: int = param(12, 4, 200, integer=True, tunable=False, help="candidate places scored per decision")
-    belief_cells: int = param(200, 50, 5000, integer=True, tunable=False,
+    belief_cells: int = param(150, 50, 5000, integer=True, tunable=False,
                               help="most likely cells a candidate's information is computed on")
     unknown_cost: float = param(1.5, 1.0, 5.0, help="cost factor of a path through unknown space")
     commit_mass: float = param(0.5, 0.05, 0.99, help="belief within the success radius that sends the robot there")
     hysteresis: float = param(1.5, 1.0, 10.0, scale="log", help="keep the last target while its score is within "
                               "this factor of the best")
     step_length: float = param(0.488, 0.2, 1.0, help="length (m) of one step")
+    replan_every: int = param(3, 1, 20, integer=True, tunable=False,
+                              help="decisions an exploring move is kept before the candidates are scored again")
     clearance: float = param(0.22, 0.1, 0.5, tunable=False, help="least distance (m) of a planned cell from a mapped line")
     patience: int = param(6, 2, 100, integer=True, tunable=False,
                           help="decisions without getting 0.2 m closer to a target before it is given up")
@@ -114,6 +116,28 @@ def link_model(p: BayesParams, calibration) -> LinkModel:
                      fading_length=p.fading_length, dof=p.dof)
 
 
+@dataclass
+class Plan:
+    """A move: its ``mode``, ``target`` (m), the planned ``path`` (k, 2) of cell centres (m) and
+    the decision it was made at."""
+
+    mode: str
+    target: np.ndarray
+    path: np.ndarray
+    decided: int
+
+    def gap(self, here: np.ndarray) -> float:
+        """Distance (m) from ``here`` to the nearest point of the path."""
+        return float(np.hypot(*(self.path - here).T).min()) if len(self.path) else math.inf
+
+    def ahead(self, here: np.ndarray) -> np.ndarray:
+        """The path from its point nearest to ``here`` on, ending at the target."""
+        if not len(self.path):
+            return self.target[None]
+        k = int(np.argmin(np.hypot(*(self.path - here).T)))
+        return np.vstack([self.path[k:], self.target])
+
+
 class BayesController(Controller):
     name = "bayes"
     Params = BayesParams
@@ -135,7 +159,7 @@ class BayesController(Controller):
         self.loops = self.restarts = self.given_up_count = 0
         self.decisions = 0
         self._var_own = p.sigma_fading ** 2
-        self._target = None  # (mode, xy)
+        self._plan: Plan | None = None
         self._progress = None  # (target xy, closest distance (m), decisions without progress)
         self._given_up: list[tuple[np.ndarray, int]] = []
         self._last: dict = {}
@@ -218,32 +242,57 @@ class BayesController(Controller):
         p = self.params
         belief = self.belief
         passable = layers.reachable
-        starts, offsets = self._starts(here, window, passable)
         capture = capture_mass(window, belief, self.task.success_radius)
-        if not len(starts):
-            return self._straight(here, window, capture, "straight")
-        cost = np.where(layers.known, 1.0, p.unknown_cost) * np.where(layers.roomy, 1.0, TIGHT_COST)
-        dist, pred = distance_field(window, passable, cost, starts, offsets)
         away = np.hypot(*(window.centres - here).T) >= 0.25
-        open_cells = passable & away & np.isfinite(dist) & ~self._given_up_mask(window)
+        open_cells = passable & away & ~self._given_up_mask(window)
         if not open_cells.any():
             return self._straight(here, window, capture, "straight")
         s = entropy(belief)
         best = int(np.argmax(np.where(open_cells, capture, -1.0)))
         info = {"entropy": s, "capture": float(capture[best]), "exponent": self._exponent(joint)}
-        if capture[best] >= p.commit_mass:
-            mode, target = "commit", best
-        else:
-            mode, target = "explore", self._explore(window, joint, capture, dist, open_cells, s, best, sight)
-        xy = window.centres[target]
-        self._track_progress(xy, here, mode)
-        self._target = (mode, xy.copy())
-        path = window.centres[path_to(pred, target)]
-        heading = heading_along(np.vstack([path, xy]), here, self.map.visible_from, 2 * p.step_length)
-        step = min(p.step_length, float(dist[target])) if mode == "commit" else p.step_length
-        self._last = {"target": xy.tolist(), "mode": mode, "path": path, **info}
+        mode = "commit" if capture[best] >= p.commit_mass else "explore"
+        plan = self._kept_plan(mode, here, window, passable, best)
+        if plan is None:
+            starts, offsets = self._starts(here, window, passable)
+            if not len(starts):
+                return self._straight(here, window, capture, "straight")
+            cost = np.where(layers.known, 1.0, p.unknown_cost) * np.where(layers.roomy, 1.0, TIGHT_COST)
+            dist, pred = distance_field(window, passable, cost, starts, offsets)
+            open_cells &= np.isfinite(dist)
+            if not open_cells.any():
+                return self._straight(here, window, capture, "straight")
+            if mode == "commit" and math.isfinite(dist[best]):
+                target = best
+            else:
+                mode, target = "explore", self._explore(window, joint, capture, dist, open_cells, s, best, sight)
+            plan = Plan(mode, window.centres[target].copy(), window.centres[path_to(pred, target)], self.decisions)
+        xy = plan.target
+        self._plan = plan
+        self._track_progress(xy, here)
+        ahead = plan.ahead(here)
+        heading = heading_along(ahead, here, self.map.visible_from, 2 * p.step_length)
+        step = min(p.step_length, _length(np.vstack([here, ahead]))) if mode == "commit" else p.step_length
+        self._last = {"target": xy.tolist(), "mode": mode, "path": ahead, **info}
         return Decision(heading=heading, step_length=max(step, 0.05), target=(float(xy[0]), float(xy[1])), mode=mode,
                         info=info)
+
+    def _kept_plan(self, mode: str, here: np.ndarray, window: Window, passable: np.ndarray, best: int):
+        """The last plan if it still holds: the same mode; for ``commit`` the same target cell,
+        for ``explore`` made less than ``replan_every`` decisions ago; its target not reached
+        nor given up, every cell of its path still passable and the robot within a metre of it."""
+        plan = self._plan
+        if plan is None or plan.mode != mode:
+            return None
+        if mode == "commit" and int(window.cell_of(plan.target[None])[0]) != best:
+            return None
+        if mode == "explore" and self.decisions - plan.decided >= self.params.replan_every:
+            return None
+        if math.dist(here, plan.target) < 0.5 * self.params.step_length:
+            return None
+        cells = window.cell_of(plan.path)
+        if (cells < 0).any() or not passable[cells].all() or plan.gap(here) > 1.0:
+            return None
+        return plan
 
     def _explore(self, window: Window, joint: np.ndarray, capture: np.ndarray, dist: np.ndarray,
                  open_cells: np.ndarray, s: float, best: int, sight: Sight) -> int:
@@ -280,10 +329,10 @@ class BayesController(Controller):
         return int(candidates[pick])
 
     def _last_cell(self, window: Window, open_cells: np.ndarray) -> int:
-        """The cell of the last target, if it is still open and not reached (else -1)."""
-        if self._target is None:
+        """The cell of the last target, if it is still open (else -1)."""
+        if self._plan is None:
             return -1
-        k = int(window.cell_of(self._target[1])[0])
+        k = int(window.cell_of(self._plan.target[None])[0])
         return k if k >= 0 and open_cells[k] else -1
 
     def _starts(self, here: np.ndarray, window: Window, passable: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -316,7 +365,7 @@ class BayesController(Controller):
 
     # -- remedies -----------------------------------------------------------------------------
 
-    def _track_progress(self, target: np.ndarray, here: np.ndarray, mode: str) -> None:
+    def _track_progress(self, target: np.ndarray, here: np.ndarray) -> None:
         """Give up a target the robot does not get 0.2 m closer to in ``patience`` decisions."""
         dist = float(np.hypot(*(target - here)))
         same = self._progress is not None and np.hypot(*(target - self._progress[0])) <= 2 * self.params.step_length
@@ -329,10 +378,10 @@ class BayesController(Controller):
 
     def _give_up(self) -> None:
         """Give up the current target for ``forget_after`` decisions."""
-        if self._target is not None:
-            self._given_up.append((self._target[1].copy(), self.decisions))
+        if self._plan is not None:
+            self._given_up.append((self._plan.target.copy(), self.decisions))
             self.given_up_count += 1
-        self._target = None
+        self._plan = None
         self._progress = None
 
     def _given_up_mask(self, window: Window) -> np.ndarray:
@@ -388,3 +437,8 @@ def _cells_box(window: Window, cells: np.ndarray):
         return None
     xy = window.centres[at]
     return float(xy[:, 0].min()), float(xy[:, 1].min()), float(xy[:, 0].max()), float(xy[:, 1].max())
+
+
+def _length(points: np.ndarray) -> float:
+    """Length (m) of a polyline (k, 2)."""
+    return float(np.hypot(*np.diff(points, axis=0).T).sum()) if len(points) > 1 else 0.0

@@ -176,7 +176,7 @@ def nearest_open(window: Window, open_cells: np.ndarray, here: np.ndarray, reach
 
 
 def unknown_lengths(window: Window, seen: np.ndarray, p: np.ndarray, targets: np.ndarray,
-                    sector: float = math.radians(1.0)) -> np.ndarray:
+                    sector: float = math.radians(2.0)) -> np.ndarray:
     """Length (m) of the straight path from ``p`` to each of ``targets`` (n, 2) that runs through
     cells not ``seen`` (flat mask; cells outside the window count as not seen), by sectors of
     ``sector`` (rad): each sector's middle ray is sampled every cell from ``p``, and a target
@@ -201,14 +201,14 @@ def unknown_lengths(window: Window, seen: np.ndarray, p: np.ndarray, targets: np
     return np.where(k >= 0, before[own.astype(np.int64), np.maximum(k, 0)], 0.0)
 
 
-def unknown_along(window: Window, seen: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def unknown_along(window: Window, seen: np.ndarray, a: np.ndarray, b: np.ndarray, spacing: float) -> np.ndarray:
     """Length (m) of each segment ``a[i]`` -> ``b[i]`` ((n, 2), m) through cells not ``seen``
-    (flat mask; outside the window: not seen), sampled about once a cell."""
+    (flat mask; outside the window: not seen), sampled about every ``spacing`` (m)."""
     a, b = np.asarray(a, dtype=float).reshape(-1, 2), np.asarray(b, dtype=float).reshape(-1, 2)
     if not len(a):
         return np.zeros(0)
     length = np.hypot(*(b - a).T)
-    count = np.ceil(length / window.size).astype(np.int64) + 1
+    count = np.ceil(length / spacing).astype(np.int64) + 1
     segment = np.repeat(np.arange(len(a)), count)
     t = (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count) + 0.5) / count[segment]
     at = window.cell_of(a[segment] + t[:, None] * (b - a)[segment])

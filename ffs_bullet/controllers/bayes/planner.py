@@ -106,7 +106,8 @@ def information(evidence: Evidence, joint: np.ndarray, cells: np.ndarray, target
     n, m = len(targets), len(cells)
     a = np.repeat(targets, m, axis=0)
     b = np.tile(centres, (n, 1))
-    walls = model.walls(segment_crossings(a, b, sight.lines, WALL_MERGE_M), unknown_along(window, sight.seen, a, b))
+    walls = model.walls(segment_crossings(a, b, sight.lines, WALL_MERGE_M),
+                        unknown_along(window, sight.seen, a, b, 2 * window.size))
     mean = model.mean_dbm(np.hypot(*(b - a).T), walls).reshape(-1, n, m)
     var = model.sigma_shadow ** 2 + np.asarray(var_own, dtype=float)
     parents = evidence.nearest(targets)

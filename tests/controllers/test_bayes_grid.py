@@ -1,0 +1,89 @@
+"""The belief searcher's grid: windows, what the robot's own map says about each cell, and the
+unseen length of paths."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ffs_bullet.controllers.bayes.grid import (Window, map_layers, reachable_from, unknown_along, unknown_lengths,
+                                               window_around)
+from ffs_bullet.mapping import LineMap, synthetic_scan
+
+
+def test_window_indexing_and_growth():
+    w = window_around((0.0, 0.0, 2.0, 1.0), 0.5, 1.0)
+    assert (w.i0, w.j0, w.ni, w.nj) == (-2, -2, 9, 7)
+    assert w.covers((-1.0, -1.0, 2.4, 1.9)) and not w.covers((-1.1, 0.0, 1.0, 1.0))
+    flat = w.cell_of(np.array([[0.1, 0.1], [-0.9, -0.9], [10.0, 0.0]]))
+    assert flat[2] == -1
+    assert np.allclose(w.centres[flat[:2]], [[0.25, 0.25], [-0.75, -0.75]])
+    bigger = w.union(Window(0.5, 3, -4, 2, 2))
+    assert (bigger.i0, bigger.j0, bigger.ni, bigger.nj) == (-2, -4, 9, 9)
+    assert np.allclose(bigger.centres[bigger.cell_of(w.centres)], w.centres)
+
+
+def room_map(faces, poses):
+    m = LineMap()
+    for pose in poses:
+        m.update(synthetic_scan(faces, pose))
+    return m
+
+
+# A 4 m x 3 m room with a 1 m doorway in its east wall (y 1..2) onto a corridor that runs north.
+ROOM = np.array([[0, 0, 4, 0], [4, 0, 4, 1], [4, 2, 4, 3], [4, 3, 0, 3], [0, 3, 0, 0],
+                 [4, 1, 6, 1], [6, 1, 6, 8], [4, 2, 5, 2], [5, 2, 5, 8]], dtype=float)
+
+
+def test_map_layers_of_a_closed_room():
+    closed = np.array([[0, 0, 4, 0], [4, 0, 4, 3], [4, 3, 0, 3], [0, 3, 0, 0]], dtype=float)
+    m = room_map(closed, [(1.0, 1.5, 0.0), (3.0, 1.5, 0.0)])
+    w = window_around(m.detected.bounds, 0.25, 2.0)
+    layers = map_layers(w, m, np.array([2.0, 1.5]), clearance=0.22)
+    c = w.centres
+    # every cell a wall line runs through is blocked; none is known free
+    on_wall = (np.abs(c[:, 1]) < 0.1) & (c[:, 0] > 0.3) & (c[:, 0] < 3.7)
+    assert layers.blocked[on_wall].all() and not (layers.blocked & layers.known).any()
+    # the room is known and reachable, nothing outside it is, and it has no frontier
+    inside = (c[:, 0] > 0.3) & (c[:, 0] < 3.7) & (c[:, 1] > 0.3) & (c[:, 1] < 2.7)
+    assert layers.known[inside].all() and layers.reachable[inside].all()
+    outside = (c[:, 0] < -0.2) | (c[:, 0] > 4.2) | (c[:, 1] < -0.2) | (c[:, 1] > 3.2)
+    assert not layers.reachable[outside].any() and not layers.frontier.any()
+    # roomy cells keep the clearance from every line: a cell centred 0.125 m from a wall is not roomy
+    assert not layers.roomy[w.cell_of(np.array([[2.1, 0.1]]))[0]]
+    assert layers.roomy[w.cell_of(np.array([[2.1, 1.6]]))[0]]
+
+
+def test_a_doorway_onto_unseen_space_is_a_frontier():
+    m = room_map(ROOM, [(1.0, 1.5, 0.0), (2.0, 1.5, 0.0), (3.0, 1.5, 0.0)])
+    w = window_around(m.detected.bounds, 0.25, 2.0)
+    layers = map_layers(w, m, np.array([2.0, 1.5]), clearance=0.22)
+    # the corridor beyond the doorway runs on out of sight: unseen cells along it are reachable
+    # (and, through the open end, so is the space outside the room), and the frontier is there
+    assert layers.reachable[w.cell_of(np.array([[5.5, 7.5], [-1.0, 1.5]]))].all()
+    assert not layers.known[w.cell_of(np.array([[5.5, 7.5]]))[0]]
+    front = w.centres[layers.frontier]
+    assert len(front) and (front[:, 0] > 4.5).all()  # in the corridor, where what the doorway showed ends
+
+
+def test_reachable_is_four_connected():
+    w = Window(1.0, 0, 0, 3, 3)
+    open_cells = np.ones(9, dtype=bool)
+    open_cells[[1, 3]] = False  # (0, 1) and (1, 0) blocked: (0, 0) touches the rest only at a corner
+    got = reachable_from(w, open_cells, np.array([0.5, 0.5]))
+    assert got.tolist() == [True] + [False] * 8
+
+
+def test_unknown_lengths_follow_the_unseen_part_of_each_path():
+    w = Window(0.2, 0, 0, 100, 50)  # 20 m x 10 m
+    c = w.centres
+    seen = c[:, 0] < 8.0  # seen up to x = 8 m
+    p = np.array([2.0, 5.0])
+    targets = np.array([[6.0, 5.0], [12.0, 5.0], [14.0, 9.0], [30.0, 5.0]])
+    got = unknown_lengths(w, seen, p, targets)
+    want = [0.0, 4.0, 6.0 * math.hypot(12, 4) / 12, 22.0]  # outside the window counts as unseen
+    assert got == pytest.approx(want, abs=0.25)
+    along = unknown_along(w, seen, np.repeat(p[None], 4, axis=0), targets, 0.2)
+    assert along == pytest.approx(want, abs=0.25)
