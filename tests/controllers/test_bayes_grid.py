@@ -82,7 +82,8 @@ def test_unknown_lengths_follow_the_unseen_part_of_each_path():
     seen = c[:, 0] < 8.0  # seen up to x = 8 m
     p = np.array([2.0, 5.0])
     targets = np.array([[6.0, 5.0], [12.0, 5.0], [14.0, 9.0], [30.0, 5.0]])
-    got = unknown_lengths(w, seen, p, targets)
+    rel = targets - p
+    got = unknown_lengths(w, seen, p, np.arctan2(rel[:, 1], rel[:, 0]), np.hypot(rel[:, 0], rel[:, 1]))
     want = [0.0, 4.0, 6.0 * math.hypot(12, 4) / 12, 22.0]  # outside the window counts as unseen
     assert got == pytest.approx(want, abs=0.25)
     along = unknown_along(w, seen, np.repeat(p[None], 4, axis=0), targets, 0.2)

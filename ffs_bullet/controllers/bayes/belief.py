@@ -90,12 +90,13 @@ def _within(window: Window, cells: np.ndarray, distance: float) -> np.ndarray:
     return ndimage.distance_transform_edt(~cells.reshape(window.shape)).ravel() * window.size <= distance
 
 
-def posterior(total: np.ndarray, prior: np.ndarray) -> np.ndarray | None:
-    """The normalised joint belief (K, cells) from the evidence ``total`` (K, cells) and the
-    log prior (cells,); None when the prior excludes every cell."""
-    joint = total + prior[None, :]
+def posterior(scores: np.ndarray, live: np.ndarray, prior: np.ndarray) -> np.ndarray | None:
+    """The normalised joint belief (K, cells) from the evidence ``scores`` (K, len(live)) on the
+    flat cells ``live`` and the log prior (cells,); None when no live cell has prior mass."""
+    joint = scores + prior[live][None, :]
     best = float(joint.max()) if joint.size else -np.inf
     if not math.isfinite(best):
         return None
-    joint = np.exp(joint - best)
-    return joint / joint.sum()
+    out = np.zeros((scores.shape[0], len(prior)))
+    out[:, live] = np.exp(joint - best)
+    return out / out.sum()

@@ -80,6 +80,8 @@ class BayesParams:
     belief_cells: int = param(150, 50, 5000, integer=True, tunable=False,
                               help="most likely cells a candidate's information is computed on")
     unknown_cost: float = param(1.5, 1.0, 5.0, help="cost factor of a path through unknown space")
+    info_weight: float = param(1.0, 0.0, 5.0, help="weight of a reading's expected information against the "
+                               "chance of finding the source (0: go where the most belief is per metre)")
     commit_mass: float = param(0.5, 0.05, 0.99, help="belief within the success radius that sends the robot there")
     hysteresis: float = param(1.5, 1.0, 10.0, scale="log", help="keep the last target while its score is within "
                               "this factor of the best")
@@ -175,14 +177,14 @@ class BayesController(Controller):
         self._frontier_box = _cells_box(window, layers.frontier)
         sight = Sight(lines=self.map.lines, seen=layers.known | layers.blocked)
         self._observe(obs, window, sight)
-        joint = posterior(self.evidence.total, self._prior(window, layers))
+        joint = posterior(self.evidence.scores, self.evidence.live, self._prior(window, layers))
         if joint is None:  # every cell the prior allows was dropped from the evidence: score them again
             self.evidence.evaluate(window, sight)
-            joint = posterior(self.evidence.total, self._prior(window, layers))
+            joint = posterior(self.evidence.scores, self.evidence.live, self._prior(window, layers))
         if joint is None and self.visited.places:  # every place excluded: forget where the robot has been
             self.visited.forget()
             self.restarts += 1
-            joint = posterior(self.evidence.total, self._prior(window, layers))
+            joint = posterior(self.evidence.scores, self.evidence.live, self._prior(window, layers))
         if joint is None:
             return Decision(heading=obs.pose[2], step_length=0.0, mode="belief-empty", done=True, reason="belief_empty")
         self.belief = joint.sum(axis=0)
@@ -317,8 +319,11 @@ class BayesController(Controller):
         sub = sub / sub.sum()
         # the readings taken on the way average the fading of every spot passed: the farther the
         # place, the closer the observation there comes to the local mean power
-        var_own = self._var_own * p.step_length / np.maximum(dist[candidates], p.step_length)
-        taught = information(self.evidence, sub, top, window.centres[candidates], sight, var_own)
+        if p.info_weight > 0:
+            var_own = self._var_own * p.step_length / np.maximum(dist[candidates], p.step_length)
+            taught = p.info_weight * information(self.evidence, sub, top, window.centres[candidates], sight, var_own)
+        else:
+            taught = np.zeros(len(candidates))
         gains = capture[candidates] * s + (1.0 - capture[candidates]) * taught
         scores = gains / (dist[candidates] + p.step_length)
         pick = int(np.argmax(scores))

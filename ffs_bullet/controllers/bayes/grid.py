@@ -175,30 +175,28 @@ def nearest_open(window: Window, open_cells: np.ndarray, here: np.ndarray, reach
     return int(flat[np.argmin(np.hypot(*(centres - here).T))])
 
 
-def unknown_lengths(window: Window, seen: np.ndarray, p: np.ndarray, targets: np.ndarray,
+def unknown_lengths(window: Window, seen: np.ndarray, p: np.ndarray, bearing: np.ndarray, distance: np.ndarray,
                     sector: float = math.radians(2.0)) -> np.ndarray:
-    """Length (m) of the straight path from ``p`` to each of ``targets`` (n, 2) that runs through
-    cells not ``seen`` (flat mask; cells outside the window count as not seen), by sectors of
-    ``sector`` (rad): each sector's middle ray is sampled every cell from ``p``, and a target
-    takes its sector's unseen length up to its own range."""
+    """Length (m) of the straight path from ``p`` to each target at ``bearing`` (rad) and
+    ``distance`` (m) that runs through cells not ``seen`` (flat mask; cells outside the window
+    count as not seen), by sectors of ``sector`` (rad): each sector's middle ray is sampled every
+    cell from ``p``, and a target takes its sector's unseen length up to its own range."""
     p = np.asarray(p, dtype=float).reshape(2)
-    rel = np.asarray(targets, dtype=float).reshape(-1, 2) - p
-    if not len(rel):
+    if not len(distance):
         return np.zeros(0)
-    r = np.hypot(rel[:, 0], rel[:, 1])
     step = window.size
     sectors = int(math.ceil(2 * math.pi / sector))
     width = 2 * math.pi / sectors
-    samples = int(r.max() / step) + 1
+    samples = int(distance.max() / step) + 1
     angle = (np.arange(sectors) + 0.5) * width
     along = (np.arange(samples) + 0.5) * step
     xy = p + along[None, :, None] * np.stack([np.cos(angle), np.sin(angle)], axis=1)[:, None, :]
     at = window.cell_of(xy.reshape(-1, 2))
     unseen = (at < 0) | ~seen[np.maximum(at, 0)]
     before = np.cumsum(unseen.reshape(sectors, samples), axis=1) * step  # unseen length up to each sample
-    own = np.minimum(np.floor(np.mod(np.arctan2(rel[:, 1], rel[:, 0]), 2 * math.pi) / width), sectors - 1)
-    k = np.floor(r / step - 0.5).astype(np.int64)  # the last sample short of the target
-    return np.where(k >= 0, before[own.astype(np.int64), np.maximum(k, 0)], 0.0)
+    own = np.minimum(np.floor(np.mod(bearing, 2 * math.pi) / width), sectors - 1).astype(np.int64)
+    k = np.floor(distance / step - 0.5).astype(np.int64)  # the last sample short of the target
+    return np.where(k >= 0, before[own, np.maximum(k, 0)], 0.0)
 
 
 def unknown_along(window: Window, seen: np.ndarray, a: np.ndarray, b: np.ndarray, spacing: float) -> np.ndarray:

@@ -119,7 +119,7 @@ class Reading:
     """One observation: position ``xy`` (m), central reading ``z`` (dBm), the variance of its
     independent error ``var_own`` (dB^2); its nearest earlier observation ``parent`` (-1: none)
     with the conditional factor ``beta`` and standard deviation ``sd`` (dB) of its error; the
-    wall equivalents to every cell of the window (float16) when it was last evaluated."""
+    wall equivalents and log10(r / d0) to every cell of the window when it was last evaluated."""
 
     xy: np.ndarray
     z: float
@@ -128,6 +128,7 @@ class Reading:
     beta: float = 0.0
     sd: float = 1.0
     walls: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.float16))
+    log_r: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.float32))
 
 
 def aggregate(positions: np.ndarray, readings: list[np.ndarray], fading_length: float):
@@ -179,21 +180,28 @@ class NoiseEstimate:
 
 class Evidence:
     """The log-likelihood (K hypotheses, cells of a window) of all observations so far, relative
-    to its largest value.
+    to its largest value: ``scores`` (K, len(live)) on the flat cells ``live``.
 
-    Cells more than ``DEAD_NATS`` below the best are dropped (-inf) and no longer scored, so the
-    work of an observation follows the cells still in play; a full evaluation (when the grid
-    grows, and whenever the observations have doubled since the last one) scores every cell
-    again from the stored observations, with the walls of the current map."""
+    Cells more than ``DEAD_NATS`` below the best are dropped and no longer scored, so the work of
+    an observation follows the cells still in play; a full evaluation (when the grid grows, and
+    whenever the observations have doubled since the last one) scores every cell again from the
+    stored observations, with the walls of the current map."""
 
     def __init__(self, model: LinkModel):
         self.model = model
         self.readings: list[Reading] = []
         self._places = np.empty((0, 2))
         self.window: Window | None = None
-        self.total = np.zeros((model.hypotheses, 0), dtype=np.float32)
+        self.scores = np.zeros((model.hypotheses, 0), dtype=np.float32)
         self.live = np.empty(0, dtype=np.int64)
         self._evaluated = 0  # observations at the last full evaluation
+
+    @property
+    def total(self) -> np.ndarray:
+        """The scores on every cell of the window (K, cells), -inf where dropped."""
+        out = np.full((self.model.hypotheses, self.window.count if self.window else 0), -np.inf, dtype=np.float32)
+        out[:, self.live] = self.scores
+        return out
 
     def add(self, xy: np.ndarray, z: float, var_own: float, window: Window, sight: Sight) -> None:
         """Add an observation at ``xy`` (m) with central reading ``z`` (dBm) and independent
@@ -216,19 +224,19 @@ class Evidence:
         if window != self.window or self.stale():
             self.evaluate(window, sight)
         else:
-            self.total[:, self.live] += self._term(reading, sight, self.live)
-            self._settle(self.live)
+            self.scores += self._term(reading, sight, self.live)
+            self._settle()
 
     def evaluate(self, window: Window, sight: Sight) -> None:
         """Score every cell of ``window`` again for every observation, the walls counted on
         ``sight``."""
         self.window = window
-        self.total = np.zeros((self.model.hypotheses, window.count), dtype=np.float32)
-        every = np.arange(window.count)
+        self.live = np.arange(window.count)
+        self.scores = np.zeros((self.model.hypotheses, window.count), dtype=np.float32)
         for reading in self.readings:
-            self.total += self._term(reading, sight, every)
+            self.scores += self._term(reading, sight, self.live)
         self._evaluated = len(self.readings)
-        self._settle(every)
+        self._settle()
 
     def nearest(self, points: np.ndarray) -> np.ndarray:
         """Index of the observation nearest to each of ``points`` (n, 2) in m (-1: none yet)."""
@@ -243,40 +251,38 @@ class Evidence:
         exact, at an amortised cost of about one extra scoring per observation."""
         return len(self.readings) >= 2 * max(self._evaluated, 1)
 
-    def _settle(self, cells: np.ndarray) -> None:
-        """Make the best score 0 and drop the ``cells`` more than ``DEAD_NATS`` below it."""
-        if not len(cells):
-            self.live = cells
+    def _settle(self) -> None:
+        """Make the best score 0 and drop the cells more than ``DEAD_NATS`` below it."""
+        if not self.scores.size:
             return
-        scores = self.total[:, cells]
-        scores -= scores.max()
-        best = scores.max(axis=0)
-        dead = best < -DEAD_NATS
-        scores[:, dead] = -np.inf
-        self.total[:, cells] = scores
-        self.live = cells[~dead]
+        self.scores -= self.scores.max()
+        keep = self.scores.max(axis=0) >= -DEAD_NATS
+        if not keep.all():
+            self.scores = np.ascontiguousarray(self.scores[:, keep])
+            self.live = self.live[keep]
 
     def _term(self, reading: Reading, sight: Sight, cells: np.ndarray) -> np.ndarray:
         """The observation's log-density term (K, len(cells)) on the flat ``cells``, its walls
-        counted now and kept (an earlier observation's walls are known on every cell still
-        scored: the live cells only shrink between full evaluations)."""
+        and log distances computed now and kept (an earlier observation's are known on every cell
+        still scored: the live cells only shrink between full evaluations)."""
         centres = self.window.centres[cells]
+        rel = centres - reading.xy
+        distance = np.hypot(rel[:, 0], rel[:, 1])
+        bearing = np.arctan2(rel[:, 1], rel[:, 0])
         walls = self.model.walls(crossing_counts(reading.xy, centres, sight.lines, WALL_MERGE_M, SECTOR_RAD),
-                                 unknown_lengths(self.window, sight.seen, reading.xy, centres)).astype(np.float32)
+                                 unknown_lengths(self.window, sight.seen, reading.xy, bearing, distance))
+        log_r = self.model.log_distance(distance.astype(np.float32))
         if len(reading.walls) != self.window.count:
             reading.walls = np.zeros(self.window.count, dtype=np.float16)
+            reading.log_r = np.zeros(self.window.count, dtype=np.float32)
         reading.walls[cells] = walls
-        log_r = self._log_distance(reading, centres)
+        reading.log_r[cells] = log_r
+        walls = walls.astype(np.float32)
         z, share = reading.z, 1.0
         if reading.parent >= 0:
             parent = self.readings[reading.parent]
             z -= reading.beta * parent.z
             share -= reading.beta
-            log_r -= reading.beta * self._log_distance(parent, centres)
-            walls -= reading.beta * parent.walls[cells].astype(np.float32)
+            log_r = log_r - np.float32(reading.beta) * parent.log_r[cells]
+            walls -= np.float32(reading.beta) * parent.walls[cells].astype(np.float32)
         return self.model.log_density(self.model.residual(z, log_r, walls, share), reading.sd)
-
-    def _log_distance(self, reading: Reading, centres: np.ndarray) -> np.ndarray:
-        """log10(r / d0) (float32) from an observation to ``centres`` (m)."""
-        d = np.hypot(centres[:, 0] - reading.xy[0], centres[:, 1] - reading.xy[1]).astype(np.float32)
-        return self.model.log_distance(d)
