@@ -113,3 +113,20 @@ def test_cells_far_below_the_best_are_dropped_until_the_next_full_evaluation():
     assert len(ev.live) < 40 and np.isneginf(ev.total[0]).sum() == 40 - len(ev.live)
     assert int(window.cell_of(source[None])[0]) in ev.live
     assert ev.total.max() == 0.0
+
+
+def test_a_grown_window_scores_its_new_cells_as_a_full_evaluation_would():
+    m = model(exponents=(2.0, 2.5), wall_losses=(5.0, 5.0))
+    small, big = Window(0.5, 0, 0, 12, 6), Window(0.5, -4, -2, 20, 12)
+    lines = np.array([[2.0, 0.5, 2.0, 2.5]])
+    sight = {w: Sight(lines=lines, seen=w.centres[:, 0] < 4.0) for w in (small, big)}
+    places = [(1.0, 1.0, -52.0), (1.5, 1.2, -50.0), (4.5, 1.0, -57.0)]  # a fourth would evaluate anew
+    grown, direct = Evidence(m), Evidence(m)
+    for k, (x, y, z) in enumerate(places):
+        w = small if k < 2 else big
+        grown.add(np.array([x, y]), z, 2.0, w, sight[w])
+        direct.add(np.array([x, y]), z, 2.0, w, sight[w])
+    assert grown._evaluated == 1  # the grown evidence was never evaluated on the big window
+    direct.evaluate(big, sight[big])
+    assert grown.window == big and len(grown.live) == big.count
+    assert np.allclose(grown.total, direct.total, atol=1e-3)

@@ -127,7 +127,7 @@ class Reading:
     parent: int = -1
     beta: float = 0.0
     sd: float = 1.0
-    walls: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.float16))
+    walls: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.float32))
     log_r: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.float32))
 
 
@@ -183,9 +183,10 @@ class Evidence:
     to its largest value: ``scores`` (K, len(live)) on the flat cells ``live``.
 
     Cells more than ``DEAD_NATS`` below the best are dropped and no longer scored, so the work of
-    an observation follows the cells still in play; a full evaluation (when the grid grows, and
-    whenever the observations have doubled since the last one) scores every cell again from the
-    stored observations, with the walls of the current map."""
+    an observation follows the cells still in play; a full evaluation (whenever the observations
+    have grown fourfold since the last one) scores every cell again from the stored
+    observations, with the walls of the current map. When the grid grows, its new cells are
+    scored for every observation and the others keep their scores."""
 
     def __init__(self, model: LinkModel):
         self.model = model
@@ -194,6 +195,7 @@ class Evidence:
         self.window: Window | None = None
         self.scores = np.zeros((model.hypotheses, 0), dtype=np.float32)
         self.live = np.empty(0, dtype=np.int64)
+        self._offset = 0.0  # what has been taken off the scores to keep the best at 0
         self._evaluated = 0  # observations at the last full evaluation
 
     @property
@@ -221,11 +223,13 @@ class Evidence:
         reading.sd = math.sqrt(var)
         self.readings.append(reading)
         self._places = np.vstack([self._places, reading.xy[None]])
-        if window != self.window or self.stale():
+        if self.window is None or self.stale():
             self.evaluate(window, sight)
-        else:
-            self.scores += self._term(reading, sight, self.live)
-            self._settle()
+            return
+        if window != self.window:
+            self._grow(window, sight, len(self.readings) - 1)
+        self.scores += self._term(reading, sight, self.live)
+        self._settle()
 
     def evaluate(self, window: Window, sight: Sight) -> None:
         """Score every cell of ``window`` again for every observation, the walls counted on
@@ -233,10 +237,30 @@ class Evidence:
         self.window = window
         self.live = np.arange(window.count)
         self.scores = np.zeros((self.model.hypotheses, window.count), dtype=np.float32)
+        self._offset = 0.0
         for reading in self.readings:
             self.scores += self._term(reading, sight, self.live)
         self._evaluated = len(self.readings)
         self._settle()
+
+    def _grow(self, window: Window, sight: Sight, upto: int) -> None:
+        """Move the evidence onto ``window``, which holds the current one: the cells it adds are
+        scored for the first ``upto`` observations, the others keep their scores."""
+        where = window.index_in(self.window)  # each current cell's index in the new window
+        for reading in self.readings[:upto]:
+            for name in ("walls", "log_r"):
+                moved = np.zeros(window.count, dtype=np.float32)
+                moved[where] = getattr(reading, name)
+                setattr(reading, name, moved)
+        fresh = np.ones(window.count, dtype=bool)
+        fresh[where] = False
+        fresh = np.flatnonzero(fresh)
+        self.window = window
+        scores = np.zeros((self.model.hypotheses, len(fresh)), dtype=np.float32)
+        for reading in self.readings[:upto]:
+            scores += self._term(reading, sight, fresh)
+        self.live = np.concatenate([where[self.live], fresh])
+        self.scores = np.concatenate([self.scores, scores - np.float32(self._offset)], axis=1)
 
     def nearest(self, points: np.ndarray) -> np.ndarray:
         """Index of the observation nearest to each of ``points`` (n, 2) in m (-1: none yet)."""
@@ -246,16 +270,18 @@ class Evidence:
         return np.argmin(d, axis=1)
 
     def stale(self) -> bool:
-        """Whether the observations have doubled since the last full evaluation: evaluating then
-        keeps every observation's walls close to the current map, and the dropped cells' scores
-        exact, at an amortised cost of about one extra scoring per observation."""
-        return len(self.readings) >= 2 * max(self._evaluated, 1)
+        """Whether the observations have grown fourfold since the last full evaluation:
+        evaluating then keeps every observation's walls close to the current map, and the dropped
+        cells' scores exact, at an amortised cost of a third of a scoring per observation."""
+        return len(self.readings) >= 4 * max(self._evaluated, 1)
 
     def _settle(self) -> None:
         """Make the best score 0 and drop the cells more than ``DEAD_NATS`` below it."""
         if not self.scores.size:
             return
-        self.scores -= self.scores.max()
+        best = float(self.scores.max())
+        self.scores -= np.float32(best)
+        self._offset += best
         keep = self.scores.max(axis=0) >= -DEAD_NATS
         if not keep.all():
             self.scores = np.ascontiguousarray(self.scores[:, keep])
@@ -273,16 +299,16 @@ class Evidence:
                                  unknown_lengths(self.window, sight.seen, reading.xy, bearing, distance))
         log_r = self.model.log_distance(distance.astype(np.float32))
         if len(reading.walls) != self.window.count:
-            reading.walls = np.zeros(self.window.count, dtype=np.float16)
+            reading.walls = np.zeros(self.window.count, dtype=np.float32)
             reading.log_r = np.zeros(self.window.count, dtype=np.float32)
+        walls = walls.astype(np.float32)
         reading.walls[cells] = walls
         reading.log_r[cells] = log_r
-        walls = walls.astype(np.float32)
         z, share = reading.z, 1.0
         if reading.parent >= 0:
             parent = self.readings[reading.parent]
             z -= reading.beta * parent.z
             share -= reading.beta
             log_r = log_r - np.float32(reading.beta) * parent.log_r[cells]
-            walls -= np.float32(reading.beta) * parent.walls[cells].astype(np.float32)
+            walls -= np.float32(reading.beta) * parent.walls[cells]
         return self.model.log_density(self.model.residual(z, log_r, walls, share), reading.sd)
