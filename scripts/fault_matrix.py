@@ -4,7 +4,7 @@ Each fault runs as its own resumable batch (paired starts, the same seed for eve
 killed run continues where it stopped. Writes ``fault_matrix.csv`` and ``fault_matrix.md`` into
 the output folder and prints the Markdown table.
 
-    python scripts/fault_matrix.py [--out out/fault_matrix] [--trials 2] [--sources A,B,C]
+    python scripts/fault_matrix.py [--out out/fault_matrix] [--trials 2] [--sources A,B,C] [--controllers bayes]
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ FAULTS = {
     "wheel slip (left mu 0.3)": FaultSpec(wheel_slip=0.3),
     "blocked passage 5-35 s": FaultSpec(block_at="midpath", block_size=1.0, block_from=5.0, block_for=30.0),
 }
-CONTROLLERS = ("ffs", "gacrw", "tgs", "chemotaxis", "oracle")
+CONTROLLERS = ("ffs", "bayes", "gacrw", "tgs", "chemotaxis", "oracle")
 
 
 def main() -> None:
@@ -40,17 +40,19 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=2, help="trials per source, controller and fault")
     parser.add_argument("--seed", type=int, default=8)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--controllers", default=",".join(CONTROLLERS), help="controllers to run (default: all)")
     args = parser.parse_args()
+    controllers = tuple(args.controllers.split(","))
     out = Path(args.out)
     rows = []
     for label, spec in FAULTS.items():
-        batch = Batch(world=args.world, controllers=CONTROLLERS, sources=tuple(args.sources.split(",")),
+        batch = Batch(world=args.world, controllers=controllers, sources=tuple(args.sources.split(",")),
                       trials=args.trials, seed=args.seed, settings=TrialSettings(faults=spec))
         folder = out / label.replace(" ", "_").replace("%", "pc").replace("/", "_").replace(",", "")
         print(f"{label}: {folder}", flush=True)
         run = run_batch(batch, folder, workers=args.workers)
-        summary = summarize(run.rows, list(CONTROLLERS))
-        for controller in CONTROLLERS:
+        summary = summarize(run.rows, list(controllers))
+        for controller in controllers:
             s = summary[controller]
             rows.append({"fault": label, "controller": controller, "trials": s["trials"],
                          "success_rate": s["success_rate"], "cost_indicator_median": s["cost_indicator_median"],
@@ -60,19 +62,19 @@ def main() -> None:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    table = markdown(rows)
+    table = markdown(rows, controllers)
     (out / "fault_matrix.md").write_text(table)
     print(table)
 
 
-def markdown(rows: list[dict]) -> str:
+def markdown(rows: list[dict], controllers) -> str:
     """Success rate and median cost indicator, a row per fault and a column per controller."""
     faults = list(dict.fromkeys(r["fault"] for r in rows))
     cell = {(r["fault"], r["controller"]): r for r in rows}
-    lines = ["| fault | " + " | ".join(CONTROLLERS) + " |", "|---|" + "---|" * len(CONTROLLERS)]
+    lines = ["| fault | " + " | ".join(controllers) + " |", "|---|" + "---|" * len(controllers)]
     for f in faults:
         parts = []
-        for c in CONTROLLERS:
+        for c in controllers:
             r = cell[(f, c)]
             median = r["cost_indicator_median"]
             parts.append(f"{100 * r['success_rate']:.0f} % / {median:.2f}" if median is not None else

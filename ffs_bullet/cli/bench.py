@@ -8,7 +8,7 @@ from ..experiments.bench import batch_throughput, closed_loop_vs_physics, lidar_
 from ..experiments.options import add_trial_options, settings_from_args
 from .common import emit_json, parse_names
 
-HELP = "print speed figures: real-time factors, overhead, laser, radio, FFS decisions, throughput, memory"
+HELP = "print speed figures: real-time factors, overhead, laser, radio, FFS and bayes decisions, throughput, memory"
 
 
 def add_arguments(p) -> None:
@@ -29,10 +29,12 @@ def run(args) -> int:
     figures = {"world": args.world, "physics_hz": settings.sim.physics_hz, "control_hz": settings.sim.control_hz}
     ffs = closed_loop_vs_physics(args.world, "ffs", sources, seeds, settings)
     oracle = closed_loop_vs_physics(args.world, "oracle", sources, seeds, settings)
+    bayes = closed_loop_vs_physics(args.world, "bayes", sources, seeds, settings)
     figures.update(physics_rtf=ffs["physics_rtf"], closed_loop_rtf=ffs["closed_loop_rtf"],
                    overhead_ratio=ffs["overhead_ratio"], ffs_trial_wall_s_p50=ffs["trial_wall_s_p50"],
                    ffs_decision_ms_p50=ffs["decision_ms_p50"], closed_loop_rtf_oracle=oracle["closed_loop_rtf"],
-                   overhead_ratio_oracle=oracle["overhead_ratio"])
+                   overhead_ratio_oracle=oracle["overhead_ratio"], bayes_decision_ms_p50=bayes["decision_ms_p50"],
+                   bayes_trial_wall_s_p50=bayes["trial_wall_s_p50"])
     figures["lidar_scan_ms"] = lidar_scan_ms(args.world, settings)
     figures["rss_points_per_s"] = rss_points_per_second(args.world)
     with tempfile.TemporaryDirectory() as folder:

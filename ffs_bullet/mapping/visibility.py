@@ -104,18 +104,25 @@ def crossing_counts(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, merge
     ray = (ray_sector + 0.5) * width
     with np.errstate(divide="ignore", invalid="ignore"):
         at = np.abs(offset[which]) / np.abs(e[which, 0] * np.sin(ray) - e[which, 1] * np.cos(ray))
-    # a target meets the crossings of its sector's ray: as keys sector * reach + range, sorted, a
-    # target's crossings are those between its sector's first key and its own
-    reach = float(distance.max()) + 1.0
-    ok = np.isfinite(at) & (at < reach)
-    key = np.sort(np.mod(ray_sector[ok], sectors) * reach + at[ok])
-    if merge > 0 and len(key):
-        keep = np.ones(len(key), dtype=bool)
-        keep[1:] = (np.diff(key) >= merge) | (np.floor(key[1:] / reach) != np.floor(key[:-1] / reach))
-        key = key[keep]
+    # a target meets the crossings of its sector's ray nearer than itself: a table of each
+    # sector's crossing ranges, ascending, padded with inf
+    ok = np.isfinite(at)
+    ray_sector = np.mod(ray_sector[ok], sectors)
+    order = np.lexsort((at[ok], ray_sector))
+    ray_sector, at = ray_sector[order], at[ok][order]
+    if merge > 0 and len(at):
+        keep = np.ones(len(at), dtype=bool)
+        keep[1:] = (np.diff(at) >= merge) | (ray_sector[1:] != ray_sector[:-1])
+        ray_sector, at = ray_sector[keep], at[keep]
+    per = np.bincount(ray_sector, minlength=sectors)
+    table = np.full((sectors, max(int(per.max()), 1) if len(per) else 1), np.inf)
+    table[ray_sector, np.arange(len(at)) - np.repeat(np.cumsum(per) - per, per)] = at
     bearing = np.mod(np.arctan2(rel[:, 1], rel[:, 0]), TWO_PI)
-    own = np.minimum(np.floor(bearing / width), sectors - 1) * reach
-    return (np.searchsorted(key, own + distance) - np.searchsorted(key, own)).astype(np.int64)
+    own = np.minimum(np.floor(bearing / width), sectors - 1).astype(np.int64)
+    counts = np.zeros(len(targets), dtype=np.int64)
+    for column in table.T:  # a few columns: the most crossings any sector's ray has
+        counts += column[own] < distance
+    return counts
 
 
 def bearing_pairs(p: np.ndarray, bearings: np.ndarray, lines: np.ndarray):

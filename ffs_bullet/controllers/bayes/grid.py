@@ -61,8 +61,8 @@ class Window:
 
     def flat(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
         """Flat indices of cells (i, j), -1 outside the window."""
-        i, j = np.asarray(i) - self.i0, np.asarray(j) - self.j0
-        inside = (i >= 0) & (i < self.ni) & (j >= 0) & (j < self.nj)
+        i, j = np.asarray(i, dtype=np.int64) - self.i0, np.asarray(j, dtype=np.int64) - self.j0
+        inside = (i.astype(np.uint64) < self.ni) & (j.astype(np.uint64) < self.nj)  # negatives wrap to huge
         return np.where(inside, i * self.nj + j, -1)
 
     def cell_of(self, xy: np.ndarray) -> np.ndarray:
