@@ -20,12 +20,14 @@ def model(**kw) -> LinkModel:
 
 
 def test_mean_follows_the_log_distance_law_with_walls():
-    m = model(height=0.5)
-    mean = m.mean_dbm(np.array([3.0, 0.0]), np.array([1.0, 0.0]))
+    m = model(height=0.5, wall_loss_cap=20.0)
+    mean = m.mean_dbm(np.array([3.0, 0.0, 3.0]), np.array([1.0, 0.0, 20.0]))
     r = math.hypot(3.0, 0.5)
-    assert mean[0, 0] == pytest.approx(-40.0 - 20 * math.log10(r) - 5.0)
-    assert mean[1, 0] == pytest.approx(-40.0 - 30 * math.log10(r) - 5.0)
+    one_wall = 20.0 * (1 - math.exp(-5.0 / 20.0))  # 4.42 dB: the loss of a few walls adds up nearly linearly ...
+    assert mean[0, 0] == pytest.approx(-40.0 - 20 * math.log10(r) - one_wall)
+    assert mean[1, 0] == pytest.approx(-40.0 - 30 * math.log10(r) - one_wall)
     assert mean[0, 1] == pytest.approx(-40.0 - 20 * math.log10(0.5))  # never closer than the antennas' height
+    assert mean[0, 2] == pytest.approx(-40.0 - 20 * math.log10(r) - 20.0, abs=0.2)  # ... and levels off at the cap
     assert m.walls(np.array([2]), np.array([6.0]))[0] == pytest.approx(2 + 6.0 / 4.0)
 
 
@@ -69,7 +71,7 @@ def test_evidence_conditions_on_the_nearest_earlier_observation():
     ev.add(b, -49.0, 2.0, window, sight)
     centres = window.centres
     da, db = (np.sqrt(((centres - q) ** 2).sum(axis=1) + 0.3 ** 2) for q in (a, b))
-    ea = -50.0 - (-40.0 - 20 * np.log10(da))
+    ea = -50.0 - (-40.0 - 20 * np.log10(da))  # no walls between
     eb = -49.0 - (-40.0 - 20 * np.log10(db))
     va, vb = 16.0 + 1.0, 16.0 + 2.0
     cov = 16.0 * math.exp(-1.0 / 2.0)

@@ -43,7 +43,7 @@ from .grid import Window, map_layers, window_around
 from .likelihood import Evidence, LinkModel, NoiseEstimate, Sight, aggregate
 from .planner import capture_mass, distance_field, entropy, information, path_to
 
-#: How much farther (m) than needed the belief's grid grows at once (each growth re-scores every observation).
+#: How much farther (m) than needed the belief's grid grows at once (each growth scores its new cells for every observation).
 GROW_M = 2.0
 #: Cost factor of a path through a cell nearer to a mapped line than the robot's clearance: paths
 #: keep off walls, but a doorway no wider than two cells stays passable.
@@ -60,6 +60,7 @@ class BayesParams:
     wall_loss_db: float = param(5.0, 0.0, 20.0, help="loss (dB) of a mapped wall on the straight path")
     wall_losses: int = param(1, 1, 5, integer=True, tunable=False,
                              help="wall-loss hypotheses, spread over [wall_loss_db / 2, 2 wall_loss_db]")
+    wall_loss_cap: float = param(15.0, 3.0, 60.0, help="the walls' loss (dB) levels off at this")
     antenna_height: float = param(0.5, 0.05, 3.0, help="height (m) between the antennas: the least distance")
     wall_spacing: float = param(5.0, 1.0, 100.0, scale="log",
                                 help="metres of unexplored space on a path that count as one wall")
@@ -69,7 +70,7 @@ class BayesParams:
     fading_length: float = param(0.1, 0.02, 1.0, tunable=False, help="spots this far apart (m) fade independently")
     dof: float = param(4.0, 1.0, 100.0, scale="log", help="degrees of freedom of the Student-t error")
     cell_size: float = param(0.4, 0.1, 0.6, tunable=False, help="side (m) of the belief's cells")
-    margin: float = param(3.0, 0.5, 30.0, help="unknown space (m) around the seen free space that holds belief")
+    margin: float = param(0.5, 0.0, 30.0, help="unknown space (m) around the seen free space that holds belief")
     frontier_reach: float = param(10.0, 1.0, 50.0, help="unknown space (m) beyond a frontier that holds belief")
     unknown_prior: float = param(0.5, 0.01, 1.0, scale="log",
                                  help="prior density of the source in unknown space, relative to seen free space")
@@ -113,7 +114,7 @@ def link_model(p: BayesParams, calibration) -> LinkModel:
     pairs = list(itertools.product(exponents, losses))
     return LinkModel(p0_dbm=calibration.p0_dbm, d0=calibration.d0, exponents=tuple(float(n) for n, _ in pairs),
                      wall_losses=tuple(float(w) for _, w in pairs), height=p.antenna_height,
-                     wall_spacing=p.wall_spacing,
+                     wall_spacing=p.wall_spacing, wall_loss_cap=p.wall_loss_cap,
                      sigma_shadow=p.sigma_shadow, corr_length=p.corr_length, sigma_fading=p.sigma_fading,
                      fading_length=p.fading_length, dof=p.dof)
 

@@ -57,6 +57,7 @@ class LinkModel:
     wall_losses: tuple[float, ...]
     height: float = 0.5
     wall_spacing: float = 5.0
+    wall_loss_cap: float = 15.0
     sigma_shadow: float = 4.0
     corr_length: float = 3.0
     sigma_fading: float = 3.0
@@ -72,16 +73,26 @@ class LinkModel:
         return np.log10(np.sqrt(distance * distance + self.height * self.height) / self.d0)
 
     def mean_dbm(self, distance: np.ndarray, walls: np.ndarray) -> np.ndarray:
-        """mu (K, n) in dBm for ``distance`` (n,) m and ``walls`` (n,) counts."""
-        return -self.residual(0.0, self.log_distance(distance), walls)
+        """mu (K, n) in dBm for ``distance`` (n,) m and ``walls`` (n,) wall equivalents."""
+        log_r = self.log_distance(distance)
+        return -self.residual(0.0, log_r, self.wall_loss(walls, log_r.dtype))
 
-    def residual(self, z, log_r: np.ndarray, walls: np.ndarray, p0_share: float = 1.0) -> np.ndarray:
-        """z - p0_share P0 + 10 n_k log_r + L_k walls (K, n), in the precision of ``log_r``: the
-        error z - mu for a reading z (dBm), and with p0_share = 1 - beta and differences of log
-        distances and walls, the innovation of z - beta z_parent."""
+    def wall_loss(self, walls: np.ndarray, dtype=np.float64) -> np.ndarray:
+        """The walls' loss (dB; (K, n), or (1, n) when every hypothesis has the same loss per
+        wall): L_k W for few walls, levelling off at ``wall_loss_cap``, cap (1 - exp(-L_k W / cap)),
+        since behind many walls the power that arrives has come around them."""
+        per_wall = np.unique(self.wall_losses)
+        rate = np.asarray(per_wall if len(per_wall) == 1 else self.wall_losses, dtype=dtype)[:, None] / self.wall_loss_cap
+        return (-self.wall_loss_cap * np.expm1(-rate * np.asarray(walls, dtype=dtype)[None, :])).astype(dtype)
+
+    def residual(self, z, log_r: np.ndarray, loss: np.ndarray, p0_share: float = 1.0) -> np.ndarray:
+        """z - p0_share P0 + 10 n_k log_r + loss (K, n), in the precision of ``log_r``, with
+        ``loss`` the walls' loss (K or 1, n): the error z - mu for a reading z (dBm), and with
+        p0_share = 1 - beta and differences of log distances and losses, the innovation of
+        z - beta z_parent."""
         dtype = log_r.dtype
         out = np.multiply(np.asarray(self.exponents, dtype=dtype)[:, None] * 10, log_r[None, :])
-        out += np.asarray(self.wall_losses, dtype=dtype)[:, None] * walls.astype(dtype)[None, :]
+        out += loss
         out += dtype.type(z - p0_share * self.p0_dbm)
         return out
 
@@ -298,17 +309,19 @@ class Evidence:
         walls = self.model.walls(crossing_counts(reading.xy, centres, sight.lines, WALL_MERGE_M, SECTOR_RAD),
                                  unknown_lengths(self.window, sight.seen, reading.xy, bearing, distance))
         log_r = self.model.log_distance(distance.astype(np.float32))
+        walls = walls.astype(np.float32)
         if len(reading.walls) != self.window.count:
             reading.walls = np.zeros(self.window.count, dtype=np.float32)
             reading.log_r = np.zeros(self.window.count, dtype=np.float32)
-        walls = walls.astype(np.float32)
         reading.walls[cells] = walls
         reading.log_r[cells] = log_r
+        loss = self.model.wall_loss(walls, np.float32)
         z, share = reading.z, 1.0
         if reading.parent >= 0:
             parent = self.readings[reading.parent]
+            beta = np.float32(reading.beta)
             z -= reading.beta * parent.z
             share -= reading.beta
-            log_r = log_r - np.float32(reading.beta) * parent.log_r[cells]
-            walls -= np.float32(reading.beta) * parent.walls[cells]
-        return self.model.log_density(self.model.residual(z, log_r, walls, share), reading.sd)
+            log_r = log_r - beta * parent.log_r[cells]
+            loss = loss - beta * self.model.wall_loss(parent.walls[cells], np.float32)
+        return self.model.log_density(self.model.residual(z, log_r, loss, share), reading.sd)
