@@ -9,7 +9,8 @@ from ..experiments.options import add_trial_options, settings_from_args
 from ..world import load_world
 from .common import add_json, add_source, add_workers, add_world, emit_json, sources_of
 
-HELP = "print speed figures: real-time factors, overhead, set-up, laser, radio, FFS decisions, throughput, memory"
+HELP = ("print speed figures: real-time factors, overhead, set-up, laser, radio, FFS and bayes decisions, "
+        "throughput, memory")
 
 
 def add_arguments(p) -> None:
@@ -45,11 +46,13 @@ def run(args) -> int:
     figures = {"world": args.world, "physics_hz": settings.sim.physics_hz, "control_hz": settings.sim.control_hz}
     ffs = closed_loop_vs_physics(args.world, "ffs", sources, seeds, settings)
     oracle = closed_loop_vs_physics(args.world, "oracle", sources, seeds, settings)
+    bayes = closed_loop_vs_physics(args.world, "bayes", sources, seeds, settings)
     figures.update(physics_rtf=ffs["physics_rtf"], physics_rtf_empty=ffs["physics_rtf_empty"],
                    closed_loop_rtf=ffs["closed_loop_rtf"],
                    overhead_ratio=ffs["overhead_ratio"], ffs_trial_wall_s_p50=ffs["trial_wall_s_p50"],
                    ffs_decision_ms_p50=ffs["decision_ms_p50"], closed_loop_rtf_oracle=oracle["closed_loop_rtf"],
-                   overhead_ratio_oracle=oracle["overhead_ratio"])
+                   overhead_ratio_oracle=oracle["overhead_ratio"], bayes_decision_ms_p50=bayes["decision_ms_p50"],
+                   bayes_trial_wall_s_p50=bayes["trial_wall_s_p50"])
     figures["setup_s"] = setup_seconds(args.world, "ffs", sources, seeds, settings)
     figures["lidar_scan_ms"] = lidar_scan_ms(args.world, settings)
     figures["rss_points_per_s"] = rss_points_per_second(args.world)

@@ -33,6 +33,7 @@ CONTROLLERS = {
     "chemotaxis": "chemotaxis:ChemotaxisController",
     "ga": "ga:GradientAscentController",
     "oracle": "oracle:OracleController",
+    "bayes": "bayes.controller:BayesController",
 }
 #: The entry-point group in which installed packages register controllers by name.
 ENTRY_POINTS = "ffs_bullet.controllers"

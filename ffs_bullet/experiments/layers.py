@@ -22,6 +22,9 @@ import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.lines import Line2D
 
+from .belief_plot import BeliefLayers
+
+
 def _points(snapshot: dict, key: str) -> np.ndarray:
     return np.asarray(snapshot.get(key, []), dtype=float).reshape(-1, 2)
 
@@ -112,7 +115,7 @@ class FFSLayers:
 
 
 #: Layer drawers, tried in order; the first whose keys a snapshot has draws it.
-DRAWERS: list[type] = [FFSLayers]
+DRAWERS: list[type] = [BeliefLayers, FFSLayers]
 
 
 def drawer_for(snapshot: dict | None):

@@ -133,7 +133,7 @@ def fill_rooms(rng: np.random.Generator, layout: Layout, loaded: list, target: i
     """Rooms 3-8 m wide along the ``loaded`` sides ((space, side, depth cm), ...), a room per
     side in turn, until ``target`` rooms or no side has room; the rooms placed ``meetings``-th
     (0-based) are meeting rooms (6-8 m wide, at least 5 m deep) when they fit. Returns (room,
-    space it opens to) index pairs.""" 
+    space it opens to) index pairs."""
     cursors = []
     for leg, side, depth in loaded:
         lo, hi = span(layout.spaces[leg].box, side)

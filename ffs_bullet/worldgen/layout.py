@@ -60,10 +60,10 @@ class Box:
     def area_m2(self) -> float:
         return self.width * self.height / 1e4
 
-    def grown(self, d: int) -> "Box":
+    def grown(self, d: int) -> Box:
         return Box(self.x0 - d, self.y0 - d, self.x1 + d, self.y1 + d)
 
-    def overlaps(self, other: "Box", margin: int = 0) -> bool:
+    def overlaps(self, other: Box, margin: int = 0) -> bool:
         """Whether the interiors come closer than ``margin`` cm (touching is not overlapping)."""
         return (self.x0 < other.x1 + margin and other.x0 < self.x1 + margin
                 and self.y0 < other.y1 + margin and other.y0 < self.y1 + margin)

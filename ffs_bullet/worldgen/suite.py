@@ -116,7 +116,7 @@ def parse_suite(data, source: str, base: Path, worlds_dir: Path) -> Suite:
         plan = load_world(world)
         wanted = _sources_spec(r, "sources") if r.has("sources") else default
         sources = plan.source_names if wanted is None else tuple(wanted)
-        for j, s in enumerate(sources):
+        for s in sources:
             if s not in plan.source_names:
                 r.fail(f"unknown source '{s}'{did_you_mean(s, plan.source_names)}; world '{plan.name}' has "
                        f"{', '.join(plan.source_names)}", f"{key}.sources" if r.has("sources") else "sources")

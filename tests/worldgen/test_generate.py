@@ -90,7 +90,8 @@ def door_gaps(w):
         c = coord / 100
         line = LineString([(a, c), (b, c)] if axis == "h" else [(c, a), (c, b)])
         gap = line.difference(w.plan.wall_area)
-        out += [g.length for g in getattr(gap, "geoms", [gap]) if g.distance(Point(line.interpolate(0.5, normalized=True))) < 1e-9]
+        middle = Point(line.interpolate(0.5, normalized=True))
+        out += [g.length for g in getattr(gap, "geoms", [gap]) if g.distance(middle) < 1e-9]
     return out
 
 
