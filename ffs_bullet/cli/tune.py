@@ -7,7 +7,7 @@ import os
 from dataclasses import replace
 
 from ..errors import InputError
-from ..experiments.options import check_seed, default_controller, settings_from_args
+from ..experiments.options import add_localization_option, check_seed, default_controller, settings_from_args
 from ..experiments.tuning.scenarios import DEFAULT_SCENARIOS, load_scenarios
 from ..experiments.tuning.space import load_space, parse_grid
 from .common import emit_json
@@ -38,6 +38,7 @@ def add_arguments(p) -> None:
     p.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings")
     p.add_argument("--faults", metavar="FILE", help="YAML file of faults to inject in every trial")
     p.add_argument("--fault", action="append", metavar="NAME=VALUE", help="set one fault (repeatable)")
+    add_localization_option(p)
 
 
 def run(args) -> int:

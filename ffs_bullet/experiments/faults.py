@@ -6,6 +6,16 @@ calls :meth:`FaultSpec.start` once per trial with the trial's fault stream, and 
 randomness comes from that stream, so faults are reproducible under the trial's seed.
 
 Rates are probabilities per beam or per reading; distances in m, angles in rad, times in s.
+
+The pose faults act where the pose comes from (the trial's ``localization``): with ``truth`` they
+corrupt the simulator's pose, a noisy pose sensor (``pose_noise`` / ``pose_yaw_noise`` sigmas in
+m and rad at every tick, ``pose_drift`` a drift of the position in m/s); with ``odometry`` and
+``scan-matching`` they act at the wheel encoders (:meth:`FaultSpec.wheel_faults`): random
+errors of the wheels' travel of ``pose_noise`` m and ``pose_yaw_noise`` rad of heading per
+square-root metre rolled, and a left encoder that reads long by ``pose_drift`` over the cruise
+speed (so the position drifts about ``pose_drift`` m/s while the robot cruises). ``wheel_slip``
+lowers the left wheel's friction in the physics whatever the localization; the odometry then
+drifts by itself.
 """
 
 from __future__ import annotations
@@ -17,6 +27,7 @@ import numpy as np
 
 from ..config import Reader, check_number, load_yaml
 from ..errors import InputError
+from ..localization import WheelFaults
 from ..observation import LaserScan
 
 
@@ -29,9 +40,9 @@ class FaultSpec:
     rss_dropout: float = 0.0  # share of RSS readings lost (NaN)
     rss_spike: float = 0.0  # share of RSS readings with a spike
     rss_spike_db: float = 20.0  # spike size (dB, either sign)
-    pose_noise: float = 0.0  # sigma of believed-position noise (m)
-    pose_yaw_noise: float = 0.0  # sigma of believed-heading noise (rad)
-    pose_drift: float = 0.0  # believed position drifts this fast in a random direction (m/s)
+    pose_noise: float = 0.0  # sigma of believed-position noise (m; per square-root m rolled at the encoders)
+    pose_yaw_noise: float = 0.0  # sigma of believed-heading noise (rad; per square-root m rolled at the encoders)
+    pose_drift: float = 0.0  # believed position drifts this fast (m/s; at the encoders: at cruise speed)
     wheel_slip: float = 1.0  # lateral friction of the left wheel (1 = none lost)
     block_at: str = ""  # "" (none), "midpath" (halfway along the shortest path) or "x,y" (m)
     block_size: float = 1.0  # side of the blocking box (m)
@@ -62,6 +73,12 @@ class FaultSpec:
         """The faults that differ from 'nothing goes wrong'."""
         base = FaultSpec()
         return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) != getattr(base, f.name)}
+
+    def wheel_faults(self, cruise_speed: float) -> WheelFaults:
+        """The pose faults as errors of the wheel encoders, for a robot that cruises at
+        ``cruise_speed`` (m/s): see the module docstring."""
+        return WheelFaults(travel_noise=self.pose_noise, heading_noise=self.pose_yaw_noise,
+                           left_scale=self.pose_drift / cruise_speed)
 
     def start(self, scene, plan, rng: np.random.Generator, start, goal) -> "ActiveFaults":
         return ActiveFaults(self, scene, plan, rng, start, goal)

@@ -8,6 +8,7 @@ from dataclasses import replace
 from ..controllers import controller_class, controller_names
 from ..controllers.params import build, load_params_file, parse_overrides
 from ..errors import InputError
+from ..localization import DEFAULT_MODE, MODES, LocalizationConfig, check_mode
 from ..sim.scene import SimConfig
 from .trial import TrialSettings
 
@@ -27,6 +28,14 @@ def add_trial_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fault", action="append", metavar="NAME=VALUE", help="set one fault (repeatable)")
     parser.add_argument("--physics-hz", type=int, help=f"physics rate (Hz, default {SimConfig.physics_hz})")
     parser.add_argument("--control-hz", type=int, help=f"control rate (Hz, default {SimConfig.control_hz})")
+    add_localization_option(parser)
+
+
+def add_localization_option(parser: argparse.ArgumentParser) -> None:
+    """``--localization``: where the believed pose comes from."""
+    parser.add_argument("--localization", metavar="|".join(MODES),
+                        help="the robot's pose: the simulator's (truth), wheel odometry, or odometry corrected by "
+                             f"scan matching against its own map (default {DEFAULT_MODE})")
 
 
 def controller_params(controller: str, params_file: str | None, overrides: list[str] | None) -> tuple:
@@ -40,7 +49,8 @@ def controller_params(controller: str, params_file: str | None, overrides: list[
 
 
 def settings_from_args(args) -> TrialSettings:
-    """TrialSettings from the shared options (physics and control rates, radio, survey, faults)."""
+    """TrialSettings from the shared options (physics and control rates, radio, survey, faults,
+    localization)."""
     sim = SimConfig()
     changes = {}
     if getattr(args, "physics_hz", None) is not None:
@@ -63,6 +73,8 @@ def settings_from_args(args) -> TrialSettings:
         from .faults import load_faults
 
         settings["faults"] = load_faults(args.faults, args.fault)
+    if getattr(args, "localization", None) is not None:
+        settings["localization"] = LocalizationConfig(mode=check_mode(args.localization, "--localization"))
     return TrialSettings(**settings)
 
 

@@ -1,8 +1,8 @@
 """Trajectory logs (``.npz``) and the recordings that regression tests replay.
 
-A trajectory file holds, per control tick: ``t`` (s), ``x``, ``y`` (m), ``yaw`` (rad), the
-commanded ``v`` (m/s) and ``omega`` (rad/s) and wheel speeds ``wheel_left``/``wheel_right``
-(rad/s); per decision: ``decision_t``, the believed pose ``decision_x/y/yaw``, the commanded
+A trajectory file holds, per control tick: ``t`` (s), the true pose ``x``, ``y`` (m), ``yaw``
+(rad), the commanded ``v`` (m/s) and ``omega`` (rad/s), wheel speeds ``wheel_left``/``wheel_right``
+(rad/s) and the believed pose ``est_x``, ``est_y`` (m), ``est_yaw`` (rad); per decision: ``decision_t``, the believed pose ``decision_x/y/yaw``, the commanded
 ``decision_heading`` (rad) and ``decision_step`` (m), the aim point ``decision_target`` (m; the
 decision's own position where ``decision_has_target`` is false), the ``decision_mode`` (string),
 the RSS mean and count ``decision_rss_mean`` (dBm, -inf without a reading) / ``decision_rss_n``,
@@ -22,7 +22,7 @@ import numpy as np
 
 from .files import atomic_write
 
-TICK_FIELDS = ("t", "x", "y", "yaw", "v", "omega", "wheel_left", "wheel_right")
+TICK_FIELDS = ("t", "x", "y", "yaw", "v", "omega", "wheel_left", "wheel_right", "est_x", "est_y", "est_yaw")
 
 
 class TrajectoryLog:
@@ -34,8 +34,9 @@ class TrajectoryLog:
         self.keep_snapshots = keep_snapshots
         self.snapshots: list[dict] = []
 
-    def tick(self, t, pose, v, omega, left, right) -> None:
-        self.ticks.append((t, pose[0], pose[1], pose[2], v, omega, left, right))
+    def tick(self, t, pose, v, omega, left, right, estimate) -> None:
+        """One control tick: the true ``pose`` and the believed ``estimate`` (x, y, yaw) at time ``t``."""
+        self.ticks.append((t, pose[0], pose[1], pose[2], v, omega, left, right, estimate[0], estimate[1], estimate[2]))
 
     def decision(self, obs, decision, controller) -> None:
         rss = np.asarray(obs.rss, dtype=float)

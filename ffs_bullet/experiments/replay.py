@@ -18,6 +18,8 @@ RECORDINGS_DIR = PROJECT_ROOT / "tests" / "recordings"
 #: are bit-identical; the tolerance absorbs last-bit differences of other CPUs' maths libraries.
 TOLERANCE = 1e-6
 COMPARED = TICK_FIELDS + ("decision_x", "decision_y", "decision_heading", "decision_step")
+#: Fields of recordings made before the believed pose was logged; compared where recorded.
+LATER_FIELDS = ("est_x", "est_y", "est_yaw")
 
 
 def from_plain(cls, data):
@@ -65,13 +67,16 @@ def replay(path: str | Path, tolerance: float = TOLERANCE) -> str | None:
     """Rerun a recording; None if it matches within ``tolerance``, else where it first diverged."""
     expected, meta = load_trajectory(path)
     spec = from_plain(TrialSpec, meta["spec"])
-    settings = from_plain(TrialSettings, meta["settings"])
+    # A recording made before trials had a localization setting drove on the simulator's pose.
+    settings = from_plain(TrialSettings, {"localization": {"mode": "truth"}, **meta["settings"]})
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
         result = run_with_outputs(spec, settings, tmp)
         actual, _ = load_trajectory(result.trajectory_file)
     for name in COMPARED:
+        if name in LATER_FIELDS and name not in expected:
+            continue
         a, b = expected[name], actual[name]
         n = min(len(a), len(b))
         bad = np.flatnonzero(~np.isclose(a[:n], b[:n], rtol=0.0, atol=tolerance, equal_nan=True))

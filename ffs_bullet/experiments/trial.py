@@ -5,11 +5,20 @@
 ``control_hz``. When the motion layer has finished a step the robot senses
 (laser scan, RSS readings at the antenna) and the controller decides the next step; between
 decisions the laser scans at ``laser_hz`` for obstacle avoidance. Rays are cast only as far as
-their readers look: the motion layer (``OBSTACLE_SCAN_RANGE_M``) and, at decisions, the
-controller (``Controller.scan_reach``: the full laser range for FFS, none for the RSS-only
-searchers and the oracle); the returns within that distance are those of a full-range scan. The motion layer steers by the believed pose but measures the length it
-has driven by wheel odometry (taken as the simulator's motion: pose faults corrupt the pose
-estimate, not the odometry). The trial ends with
+their readers look: the motion layer (``OBSTACLE_SCAN_RANGE_M``), the pose estimator (its
+``scan_reach``: the laser range for scan matching) and, at decisions, the controller
+(``Controller.scan_reach``: the full laser range for FFS, none for the RSS-only searchers and
+the oracle); the returns within that distance are those of a full-range scan.
+
+The believed pose comes from the loop's pose estimator (:mod:`ffs_bullet.localization`, the
+``localization`` setting): the simulator's pose (``truth``, through the pose faults), the wheel
+encoders' dead reckoning (``odometry``) or that corrected by scan matching against the robot's
+own map (``scan-matching``; every scan is placed at the pose the estimator makes of it). The
+controller and the motion layer see only the believed pose; the motion layer measures the
+length it has driven by the estimator's odometry (for ``truth`` the simulator's motion), so
+that a jittering estimate never ends a step. Success, the path, the cost indicator and the
+budgets are judged on the true pose; ``pose_error_m`` and ``heading_error_rad`` sum up the
+believed pose's error at every control tick. The trial ends with
 ``reason`` = ``success`` (robot-source distance < 0.6096 m), ``travel_budget``,
 ``time_budget``, ``decision_budget``, ``stuck`` (``stuck_time`` s within ``stuck_radius`` of one
 spot) or a reason the controller gives (e.g. FFS's ``looping``). A failed trial whose controller
@@ -22,7 +31,8 @@ distance, where the travel is the path driven plus the final straight distance t
 lower edge of the paper's [1, 5] bins, and no trial scores below 1.
 
 Randomness: one ``SeedSequence([seed, trial])`` per trial, split into independent streams for
-the start, the sensors, the controller and the faults, so the same seed and trial give the same
+the start, the sensors, the controller, the faults and the localization (the encoders' errors),
+so the same seed and trial give the same
 trajectory bit for bit, and the same start for every controller (a paired comparison).
 """
 
@@ -37,14 +47,15 @@ from shapely.geometry import Point
 
 from ..controllers import TaskInfo, make_controller
 from ..errors import InputError
+from ..localization import LocalizationConfig, make_estimator
 from ..motion.driver import OBSTACLE_SCAN_RANGE_M, MotionConfig, StepDriver
-from ..motion.kinematics import limit_command, wheel_speeds
+from ..motion.kinematics import limit_command, wheel_speeds, wrap_angle
 from ..sim.lidar import Lidar, LidarConfig
 from ..sim.scene import Scene, SimConfig
 from ..world import SUCCESS_RADIUS_M, FloorPlan, load_world, sample_starts
 from .recording import TrajectoryLog
 
-STREAMS = ("start", "sensors", "controller", "faults")
+STREAMS = ("start", "sensors", "controller", "faults", "localization")  # append only: the spawned streams keep their order
 
 
 @dataclass(frozen=True)
@@ -84,6 +95,7 @@ class TrialSettings:
     rss_hz: float = 2.0  # readings while driving, between decisions (0: only at decisions)
     step_length: float = 0.488
     faults: object = None  # ffs_bullet.experiments.faults.FaultSpec (pose noise among them) or None
+    localization: LocalizationConfig = LocalizationConfig()
 
     def __post_init__(self):
         if not 0 < self.laser_hz <= self.sim.control_hz:
@@ -136,6 +148,9 @@ class TrialResult:
     seed: int
     trial: int
     final_distance_m: float = math.nan
+    localization: str = "truth"
+    pose_error_m: dict = field(default_factory=dict)  # p50, p95, max of the believed position's error over the ticks
+    heading_error_rad: dict = field(default_factory=dict)  # p95 of the believed heading's error over the ticks
     faults: dict = field(default_factory=dict)
     info: dict = field(default_factory=dict)
     trajectory_file: str | None = None
@@ -210,7 +225,8 @@ class TrialSession:
             self.controller.bind_world(self.plan, self.source)
         self.scene = Scene(self.plan, self.start, settings.sim)
         try:
-            self.loop = _Loop(self.scene, self.plan, self.source, self.controller, radio, settings, self.streams, log)
+            self.loop = _Loop(self.scene, self.plan, self.source, self.start, self.controller, radio, settings,
+                              self.streams, log)
         except BaseException:
             self.scene.close()
             raise
@@ -250,6 +266,18 @@ class TrialSession:
         self.close()
 
 
+def _make_estimator(settings: TrialSettings, scene, start, rng, faults):
+    """The trial's pose estimator, with the pose faults where they act: on the simulator's pose
+    for ``truth``, at the wheel encoders otherwise (:meth:`FaultSpec.wheel_faults`)."""
+    if faults is None:
+        return make_estimator(settings.localization, scene, start, rng)
+    if settings.localization.mode == "truth":
+        return make_estimator(settings.localization, scene, start, rng,
+                              perturb=lambda pose: faults.pose(pose, scene.time))
+    return make_estimator(settings.localization, scene, start, rng,
+                          wheel_faults=faults.spec.wheel_faults(settings.motion.max_speed))
+
+
 def _make_radio(plan, source, settings: TrialSettings):
     from ..radio import RadioConfig, make_radio_sensor
 
@@ -259,7 +287,7 @@ def _make_radio(plan, source, settings: TrialSettings):
 class _Loop:
     """The closed loop of one trial; owns nothing but bookkeeping (the scene owns the physics)."""
 
-    def __init__(self, scene, plan, source, controller, radio, settings, streams, log):
+    def __init__(self, scene, plan, source, start, controller, radio, settings, streams, log):
         self.scene, self.plan, self.source = scene, plan, source
         self.controller, self.radio, self.settings = controller, radio, settings
         self.sensor_rng, self.fault_rng = streams["sensors"], streams["faults"]
@@ -281,6 +309,7 @@ class _Loop:
         self.faults = None
         if settings.faults is not None and settings.faults.active:
             self.faults = settings.faults.start(scene, plan, self.fault_rng, (x, y), self.goal)
+        self.estimator = _make_estimator(settings, scene, start, streams["localization"], self.faults)
         cfg = settings.sim
         self.dt = 1.0 / cfg.control_hz
         self.scan_every = max(1, round(cfg.control_hz / settings.laser_hz))
@@ -290,12 +319,9 @@ class _Loop:
         self.true = scene.pose()
         self.anchor, self.anchor_time, self.roam = self.true[:2], 0.0, 0.0
         self.tick = 0
-        self.believed = self.true
+        self.believed = self.estimator.pose
+        self.pose_errors: list[tuple[float, float]] = []
         self.obs = None
-
-    def believed_pose(self, true_pose):
-        """The pose the robot believes: the simulator's, unless pose faults corrupt it."""
-        return self.faults.pose(true_pose, self.scene.time) if self.faults else true_pose
 
     def take_rss(self):
         """Take the antenna's readings here (completed by :meth:`complete_rss`; the model's power
@@ -310,10 +336,14 @@ class _Loop:
             readings = np.array([self.faults.rss_apply(r, draw) for r, (_, draw) in zip(readings, taken)])
         return readings
 
-    def scan(self, believed, max_range: float | None = None):
-        scan = self.lidar.scan(self.sensor_rng, believed, max_range)
+    def scan(self, max_range: float):
+        """A scan as far as ``max_range`` (m) or the estimator looks, placed at the believed pose
+        (which the estimator may correct by it)."""
+        scan = self.lidar.scan(self.sensor_rng, self.believed, max(max_range, self.estimator.scan_reach))
         if self.faults:
             scan = self.faults.scan(scan)
+        scan = self.estimator.correct(scan)
+        self.believed = scan.origin
         self.points = scan.hit_points()
         return scan
 
@@ -324,23 +354,22 @@ class _Loop:
             reason = self._ended()
             if reason:
                 return reason
-            believed = self.believed = self.believed_pose(self.true)
             if not self.driver.active:
                 return "decision_budget" if self.decisions >= self.max_decisions else None
             if self.tick % self.scan_every == 0:
-                self.scan(believed, OBSTACLE_SCAN_RANGE_M)
+                self.scan(OBSTACLE_SCAN_RANGE_M)
             if self.rss_every and self.tick % self.rss_every == 0:
-                self.trail_xy.append(believed[:2])
+                self.trail_xy.append(self.believed[:2])
                 self.trail_taken.append(self.take_rss())
-            self._tick(believed)
+            self._tick(self.believed)
 
     def observe(self):
         """Sense at a decision: a scan as far as the controller looks, the readings here and the
         trail read while driving."""
         from ..observation import Observation
 
+        scan = self.scan(max(self.controller.scan_reach(), OBSTACLE_SCAN_RANGE_M))
         believed = self.believed
-        scan = self.scan(believed, max(self.controller.scan_reach(), OBSTACLE_SCAN_RANGE_M))
         if self.radio is not None:
             readings = self.complete_rss(self.trail_taken + [self.take_rss()])
             rss, trail = readings[-1], readings[:-1]
@@ -362,7 +391,7 @@ class _Loop:
         if decision.done:
             self.info.update(decision.info)
             return decision.reason or "controller_done"
-        self.driver.start(decision.heading, decision.step_length, obs.pose, odometry=self.true[:2])
+        self.driver.start(decision.heading, decision.step_length, obs.pose, odometry=self.estimator.odometry())
         self._tick(obs.pose)
         return None
 
@@ -383,10 +412,11 @@ class _Loop:
         return None
 
     def _tick(self, believed) -> None:
-        """One control period: the motion layer's command, the physics, the bookkeeping."""
+        """One control period: the motion layer's command, the physics, the pose estimate, the
+        bookkeeping."""
         motion, cfg = self.settings.motion, self.settings.sim
         r, b = self.robot.wheel_radius, self.robot.wheel_separation
-        v, w = self.driver.update(believed, self.points, self.dt, odometry=self.true[:2])
+        v, w = self.driver.update(believed, self.points, self.dt, odometry=self.estimator.odometry())
         v, w = limit_command(v, w, motion.max_speed, motion.max_turn_rate, cfg.wheel_max_speed, r, b)
         left, right = wheel_speeds(v, w, r, b)
         self.scene.set_wheel_speeds(left, right)
@@ -398,14 +428,22 @@ class _Loop:
         self.path_length += math.hypot(true[0] - last[0], true[1] - last[1])
         self.roam = max(self.roam, math.dist(true[:2], self.anchor))
         self.true = true
+        est = self.believed = self.estimator.tick()
+        self.pose_errors.append((math.hypot(est[0] - true[0], est[1] - true[1]),
+                                 abs(wrap_angle(est[2] - true[2]))))
         if self.log is not None:
-            self.log.tick(self.scene.time, true, v, w, left, right)
+            self.log.tick(self.scene.time, true, v, w, left, right, est)
 
     def result(self, reason: str, spec: TrialSpec, start, wall_start: float) -> TrialResult:
         x, y, yaw = self.scene.pose()
         d0 = self.initial_distance
         final = math.hypot(x - self.goal[0], y - self.goal[1])
         faults = self.faults.summary() if self.faults else {}
+        errors = np.array(self.pose_errors).reshape(-1, 2)
+        position, heading = (np.percentile(errors, [50, 95, 100], axis=0) if len(errors) else np.zeros((3, 2))).T
+        summary = self.estimator.summary()
+        if summary:
+            self.info["estimator"] = summary
         if self.decide_seconds:
             self.info["decision_ms_median"] = 1000.0 * float(np.median(self.decide_seconds))
             self.info["decision_ms_max"] = 1000.0 * float(np.max(self.decide_seconds))
@@ -415,5 +453,7 @@ class _Loop:
             wall_time_s=time.perf_counter() - wall_start, steps=self.decisions, collisions=self.scene.collisions,
             final_pose=[x, y, yaw], start=list(start), world=self.plan.name, source=self.source.name,
             controller=self.controller.name, seed=spec.seed, trial=spec.trial,
-            final_distance_m=final, faults=faults, info=self.info)
+            final_distance_m=final, localization=self.estimator.mode,
+            pose_error_m={"p50": float(position[0]), "p95": float(position[1]), "max": float(position[2])},
+            heading_error_rad={"p95": float(heading[1])}, faults=faults, info=self.info)
 

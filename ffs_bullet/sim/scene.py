@@ -79,6 +79,7 @@ class Scene:
         self._base_pose = c.getBasePositionAndOrientation
         self._motor_array = c.setJointMotorControlArray
         self._link_state = c.getLinkState
+        self._joint_states = c.getJointStates
         c.setPhysicsEngineParameter(fixedTimeStep=1.0 / config.physics_hz, numSolverIterations=config.solver_iterations,
                                     solverResidualThreshold=config.solver_residual, deterministicOverlappingPairs=1)
         c.setGravity(0, 0, -9.81)
@@ -158,6 +159,12 @@ class Scene:
         ox, oy = self._com_offset
         c, s = math.cos(yaw), math.sin(yaw)
         return pos[0] - (c * ox - s * oy), pos[1] - (s * ox + c * oy), yaw
+
+    def wheel_angles(self) -> tuple[float, float]:
+        """The (left, right) wheel joints' measured rotation (rad, accumulated since loading;
+        positive rolls forward), as of the last physics step."""
+        left, right = self._joint_states(self.robot_id, self.wheel_joints)
+        return left[0], right[0]
 
     def link_position(self, link: int) -> tuple[float, float, float]:
         """World position (m) of a link's frame, as of the last physics step."""

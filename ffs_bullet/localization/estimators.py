@@ -1,0 +1,198 @@
+"""Pose estimators: the pose a trial's robot believes, from the simulator, its wheels or its laser.
+
+The trial loop owns one and asks it three things: :meth:`~PoseEstimator.tick` after every
+control period's physics (the believed pose now), :meth:`~PoseEstimator.correct` with every laser
+scan (the scan placed at the pose the estimator makes of it) and
+:meth:`~PoseEstimator.odometry` (the position by which the motion layer measures the length it
+drove: the wheels' own dead reckoning, which never jumps).
+
+- ``truth`` (:class:`TruthPose`): the simulator's pose, through the pose faults of a noisy pose
+  sensor if any.
+- ``odometry`` (:class:`Odometry`): dead reckoning from the wheel encoders (:mod:`.encoders`),
+  from the start pose the robot was placed at.
+- ``scan-matching`` (:class:`ScanMatching`): odometry as the prediction, corrected at every scan
+  by registering it against the estimator's own map (:mod:`.icp`, :mod:`.gridmap`), which grows
+  by every accepted scan at its corrected pose: a 2D laser SLAM front end.
+
+Only :class:`TruthPose` reads the simulator's pose; the others see the wheel angles and the scans.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import replace
+from typing import Callable, ClassVar
+
+import numpy as np
+
+from ..observation import LaserScan
+from .config import LocalizationConfig, MatcherConfig
+from ..motion.kinematics import wrap_angle
+from .calibration import HeadingCalibration
+from .encoders import Encoders, WheelFaults, integrate
+from .gridmap import GridMap
+from .icp import register, transform
+
+Pose = tuple[float, float, float]
+#: Uncertainty (m, rad) of a prediction that has not moved since its last accepted match.
+PREDICTION_FLOOR_XY = 0.002
+PREDICTION_FLOOR_YAW = 0.002
+_FLOOR = np.diag([PREDICTION_FLOOR_XY ** 2, PREDICTION_FLOOR_XY ** 2, PREDICTION_FLOOR_YAW ** 2])
+
+
+class PoseEstimator:
+    """The interface the trial loop uses (see the module docstring); ``pose`` is the latest estimate."""
+
+    mode: ClassVar[str] = ""
+    #: How far (m) the scans given to :meth:`correct` should reach (0: the estimator reads none).
+    scan_reach: float = 0.0
+    pose: Pose
+
+    def tick(self) -> Pose:
+        """Update after a control period's physics; the believed pose now."""
+        raise NotImplementedError
+
+    def odometry(self) -> tuple[float, float]:
+        """The position (m) by which driven length is measured."""
+        raise NotImplementedError
+
+    def correct(self, scan: LaserScan) -> LaserScan:
+        """A scan just taken (placed at the current estimate); the estimate may move with it, and
+        the scan is returned placed at the estimate."""
+        return scan
+
+    def summary(self) -> dict:
+        """What the estimator did, as plain data for the trial's result."""
+        return {}
+
+
+class TruthPose(PoseEstimator):
+    """The simulator's pose (``read_pose``), through ``perturb`` (the pose faults) if given."""
+
+    mode = "truth"
+
+    def __init__(self, read_pose: Callable[[], Pose], perturb: Callable[[Pose], Pose] | None = None):
+        self.read_pose, self.perturb = read_pose, perturb
+        self.tick()
+
+    def tick(self) -> Pose:
+        self._true = self.read_pose()
+        self.pose = self.perturb(self._true) if self.perturb else self._true
+        return self.pose
+
+    def odometry(self) -> tuple[float, float]:
+        return self._true[:2]
+
+
+class Odometry(PoseEstimator):
+    """Dead reckoning from the encoders of the wheel angles ``read_wheels`` returns (rad), from
+    ``start`` (x, y, yaw in m, m, rad): the pose the robot was placed at."""
+
+    mode = "odometry"
+
+    def __init__(self, read_wheels: Callable[[], tuple[float, float]], start: Pose, wheel_radius: float, track: float,
+                 config: LocalizationConfig, rng: np.random.Generator, wheel_faults: WheelFaults = WheelFaults()):
+        self.read_wheels, self.config = read_wheels, config
+        self.encoders = Encoders(config.encoder, wheel_radius, track, read_wheels(), rng, wheel_faults)
+        self.pose = self.dead_reckoning = tuple(float(v) for v in start)
+        self.travel = 0.0  # wheel travel (m), the mean of both wheels' absolute travel
+
+    def tick(self) -> Pose:
+        left, right = self.encoders.read(self.read_wheels())
+        track = self.encoders.track
+        self.travel += 0.5 * (abs(left) + abs(right))
+        self.dead_reckoning = integrate(self.dead_reckoning, left, right, track)
+        self.pose = integrate(self.pose, *self._calibrated(left, right), track)
+        return self.pose
+
+    def _calibrated(self, left: float, right: float) -> tuple[float, float]:
+        """The travels (m) the estimate integrates: as counted."""
+        return left, right
+
+    def odometry(self) -> tuple[float, float]:
+        return self.dead_reckoning[:2]
+
+    def summary(self) -> dict:
+        return {"encoder_errors": self.encoders.errors, "wheel_travel_m": self.travel}
+
+
+class ScanMatching(Odometry):
+    """Odometry corrected at every scan by point-to-line ICP against the estimator's own grid map."""
+
+    mode = "scan-matching"
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.cfg: MatcherConfig = self.config.matcher
+        self.scan_reach = self.cfg.reach
+        self.map = GridMap(self.cfg.cell, self.cfg.line_residual)
+        self.covariance = _FLOOR
+        self._travel_at_fix = 0.0
+        enc = self.config.encoder
+        self.calibration = HeadingCalibration(enc.scale_error / math.sqrt(2.0),
+                                              math.hypot(enc.scale_error / math.sqrt(2.0), enc.track_error),
+                                              self.encoders.track)
+        self._rolled = [0.0, 0.0]  # (left, right) travel (m, as counted) since the last accepted match
+        self.rejected: dict[str, int] = {}
+        self.accepted = 0
+        self.match_seconds: list[float] = []
+
+    def _calibrated(self, left: float, right: float) -> tuple[float, float]:
+        """The travels (m) with the heading calibration learnt from the matches applied."""
+        self._rolled[0] += left
+        self._rolled[1] += right
+        return self.calibration.apply(left, right)
+
+    def prediction_covariance(self) -> np.ndarray:
+        """The covariance of the current prediction: the last fix's plus the odometry's error
+        over the wheel travel since (m, rad)."""
+        d = self.travel - self._travel_at_fix
+        cfg = self.cfg
+        grow = np.array([(cfg.odometry_sigma * d) ** 2] * 2 + [(cfg.odometry_yaw_sigma * d) ** 2])
+        return self.covariance + np.diag(grow)
+
+    def correct(self, scan: LaserScan) -> LaserScan:
+        hit = scan.hit
+        r, a = scan.ranges[hit], scan.angles[hit]
+        points = np.column_stack([r * np.cos(a), r * np.sin(a)])
+        if not len(self.map):
+            self.map.add(transform(points, self.pose))
+            return replace(scan, origin=self.pose)
+        t0 = time.perf_counter()
+        match = register(points, self.pose, self.prediction_covariance(), self.map, self.cfg)
+        self.match_seconds.append(time.perf_counter() - t0)
+        if match.accepted:
+            self.accepted += 1
+            self.calibration.update(*self._rolled, wrap_angle(match.pose[2] - self.pose[2]))
+            self._rolled = [0.0, 0.0]
+            self.pose = match.pose
+            self.covariance = match.covariance + _FLOOR
+            self._travel_at_fix = self.travel
+            self.map.add(transform(points, self.pose))
+        else:
+            self.rejected[match.reason] = self.rejected.get(match.reason, 0) + 1
+        return replace(scan, origin=self.pose)
+
+    def summary(self) -> dict:
+        ms = 1000.0 * np.array(self.match_seconds)
+        return {**super().summary(), "calibration": self.calibration.summary(), "matches": len(ms), "accepted": self.accepted, "rejected": dict(self.rejected),
+                "match_ms_p50": float(np.median(ms)) if len(ms) else math.nan,
+                "match_ms_max": float(ms.max()) if len(ms) else math.nan, "map_cells": len(self.map)}
+
+
+#: The estimators that read the wheels, by mode.
+WHEELED = {cls.mode: cls for cls in (Odometry, ScanMatching)}
+
+
+def make_estimator(config: LocalizationConfig, scene, start: Pose, rng: np.random.Generator, *,
+                   perturb: Callable[[Pose], Pose] | None = None,
+                   wheel_faults: WheelFaults = WheelFaults()) -> PoseEstimator:
+    """The estimator of ``config.mode`` for a robot in ``scene`` placed at ``start``: ``truth``
+    reads the scene's pose through ``perturb``; the others read its wheel angles, their encoder
+    errors and noise drawn from ``rng`` and the ``wheel_faults``."""
+    if config.mode == "truth":
+        return TruthPose(scene.pose, perturb)
+    robot = scene.robot
+    return WHEELED[config.mode](scene.wheel_angles, start, robot.wheel_radius, robot.wheel_separation, config, rng,
+                                wheel_faults)
