@@ -49,14 +49,56 @@ def draw_plan(ax, plan: FloorPlan, *, sources: bool = True, free_space: bool = T
     ax.set_ylabel("y (m)")
 
 
+def pose_errors(arrays: dict) -> tuple[np.ndarray, np.ndarray] | None:
+    """Per tick, the believed pose's position error (m) and heading error (rad), or None when
+    the trajectory has no believed pose or it never left the true one."""
+    if "est_x" not in arrays or not len(arrays["x"]):
+        return None
+    position = np.hypot(arrays["est_x"] - arrays["x"], arrays["est_y"] - arrays["y"])
+    heading = np.abs((arrays["est_yaw"] - arrays["yaw"] + np.pi) % (2 * np.pi) - np.pi)
+    return (position, heading) if position.any() or heading.any() else None
+
+
+def draw_estimate(ax, arrays: dict) -> None:
+    """The believed path beside the true one (where they differ)."""
+    if pose_errors(arrays) is not None:
+        ax.plot(arrays["est_x"], arrays["est_y"], color="#e08a1e", linewidth=1.0, linestyle="--", zorder=4,
+                label="believed path")
+
+
+def draw_pose_error(ax, arrays: dict, localization: str = "") -> None:
+    """The believed pose's position error (cm, left axis) and heading error (degrees, right
+    axis) over the trial's time (s)."""
+    position, heading = pose_errors(arrays)
+    t = arrays["t"]
+    ax.plot(t, 100 * position, color="#1f5fbf", linewidth=1.0, label="position error")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("position error (cm)", color="#1f5fbf")
+    ax.set_xlim(t[0], t[-1])
+    ax.set_ylim(bottom=0)
+    twin = ax.twinx()
+    twin.plot(t, np.degrees(heading), color="#d62728", linewidth=0.8, alpha=0.8, label="heading error")
+    twin.set_ylabel("heading error (deg)", color="#d62728")
+    twin.set_ylim(bottom=0)
+    ax.set_title(f"pose error ({localization}): position p95 {100 * np.percentile(position, 95):.1f} cm, "
+                 f"heading p95 {np.degrees(np.percentile(heading, 95)):.2f} deg".replace(" ()", ""), fontsize=9)
+
+
 def plot_trajectory(path: str | Path, plan: FloorPlan, arrays: dict, meta: dict, title: str | None = None) -> Path:
-    """A PNG of the plan with the trajectory, the start, the decisions and the source."""
+    """A PNG of the plan with the trajectory, the start, the decisions and the source; with a
+    believed pose that differs from the true one, its path too and a panel of its error."""
     minx, miny, maxx, maxy = plan.bounds
     width = max(6.0, min(14.0, (maxx - minx) / 2.5))
     height = max(3.5, min(12.0, width * (maxy - miny) / max(maxx - minx, 1e-6) + 1.2))
-    fig, ax = plt.subplots(figsize=(width, height))
+    errors = pose_errors(arrays) is not None
+    if errors:
+        fig, (ax, err_ax) = plt.subplots(2, 1, figsize=(width, height + 2.2),
+                                         gridspec_kw={"height_ratios": [height, 2.2]})
+    else:
+        fig, ax = plt.subplots(figsize=(width, height))
     draw_plan(ax, plan)
     ax.plot(arrays["x"], arrays["y"], color="#1f5fbf", linewidth=1.3, zorder=4, label="trajectory")
+    draw_estimate(ax, arrays)
     if len(arrays.get("decision_x", [])):
         ax.plot(arrays["decision_x"], arrays["decision_y"], ".", color="#1f5fbf", markersize=3, zorder=5)
     result = meta.get("result", {})
@@ -72,6 +114,8 @@ def plot_trajectory(path: str | Path, plan: FloorPlan, arrays: dict, meta: dict,
     ax.legend(loc="best", fontsize=8)
     ax.set_xlim(minx - 0.5, maxx + 0.5)
     ax.set_ylim(miny - 0.5, maxy + 0.5)
+    if errors:
+        draw_pose_error(err_ax, arrays, localization_of(meta))
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -79,3 +123,9 @@ def plot_trajectory(path: str | Path, plan: FloorPlan, arrays: dict, meta: dict,
     plt.close(fig)
     return path
 
+
+
+def localization_of(meta: dict) -> str:
+    """The localization a trajectory file's trial ran with ('truth' for files from before the setting)."""
+    return meta.get("result", {}).get("localization") or meta.get("settings", {}).get("localization", {}).get(
+        "mode", "truth")

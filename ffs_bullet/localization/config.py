@@ -68,7 +68,7 @@ class MatcherConfig:
     odometry_sigma: float = 0.02
     odometry_yaw_sigma: float = 0.1
     min_matched: int = 30
-    min_overlap: float = 0.3
+    min_overlap: float = 0.15
     max_rms: float = 0.03
     gate: float = 16.0
     gate_floor_xy: float = 0.05

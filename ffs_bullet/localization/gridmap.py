@@ -90,6 +90,8 @@ class GridMap:
         the nearest cell within ``max_distance`` (m) is not straight or there is none."""
         best = np.full(len(points), np.inf)
         cell = np.full(len(points), -1, dtype=np.int64)
+        if not self._trees:
+            return cell
         for tree, first in self._trees:
             dist, idx = tree.query(points, k=1, distance_upper_bound=max_distance)
             closer = dist < best

@@ -52,9 +52,8 @@ def register(points: np.ndarray, prior, prior_cov: np.ndarray, grid: GridMap, cf
     """Register robot-frame ``points`` (n, 2) in m against ``grid``, starting from and regularised
     by the predicted pose ``prior`` with covariance ``prior_cov`` (see the module docstring).
 
-    Points are paired with lines (one KD-tree query) within a distance that starts at what the
-    prediction's uncertainty explains (bounded by ``max_distance`` and ``min_distance``), and
-    the Gauss-Newton steps run on those pairs (up to three, until a step moves the pose by less
+    Points are paired with lines (one KD-tree query) within a distance that starts at
+    ``max_distance``, and the Gauss-Newton steps run on those pairs (up to three, until a step moves the pose by less
     than a hundredth of a cell); then the pairs are made again at half the distance, until a pairing at
     ``min_distance`` no longer moves the pose (by a tenth of a cell, a point at the scan's median
     range included). That last pairing's distances judge the match."""
@@ -62,8 +61,7 @@ def register(points: np.ndarray, prior, prior_cov: np.ndarray, grid: GridMap, cf
     info_prior = np.linalg.inv(prior_cov)
     pose = prior.copy()
     typical = float(np.median(np.hypot(points[:, 0], points[:, 1]))) if len(points) else 0.0
-    spread = 3.0 * (np.sqrt(prior_cov[0, 0] + prior_cov[1, 1]) + typical * np.sqrt(prior_cov[2, 2]))
-    reach = min(cfg.max_distance, max(cfg.min_distance, spread))
+    reach = cfg.max_distance
     hessian, steps, e = info_prior, 0, np.empty(0)
     for _ in range(cfg.iterations):
         pairs = _pair(points, pose, grid, reach)
