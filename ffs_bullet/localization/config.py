@@ -49,7 +49,7 @@ class MatcherConfig:
     line is the total-least-squares fit of its 3 x 3 neighbourhood, used where that fit's RMS
     residual is at most ``line_residual`` (m). Matching: up to ``iterations`` Gauss-Newton
     steps on the point-to-line distances of the scan's points within ``max_distance`` (m) of a
-    cell (shrinking to ``min_distance``), with a Huber weight beyond ``huber`` (m) and the
+    cell (then of ``min_distance``), with a Huber weight beyond ``huber`` (m) and the
     odometry's prediction as a prior. Prediction: the odometry's error grows by
     ``odometry_sigma`` (fraction of the wheel travel) in position and ``odometry_yaw_sigma``
     (rad per m of wheel travel) in heading. Rejection: a match is refused (the prediction is

@@ -136,7 +136,8 @@ class ScanMatching(Odometry):
         self._rolled = [0.0, 0.0]  # (left, right) travel (m, as counted) since the last accepted match
         self.rejected: dict[str, int] = {}
         self.accepted = 0
-        self.match_seconds: list[float] = []
+        self.match_seconds: list[float] = []  # CPU time of each registration (s)
+        self.correct_seconds: list[float] = []  # and of each whole correction, the map's update included
 
     def _calibrated(self, left: float, right: float) -> tuple[float, float]:
         """The travels (m) with the heading calibration learnt from the matches applied."""
@@ -159,9 +160,9 @@ class ScanMatching(Odometry):
         if not len(self.map):
             self.map.add(transform(points, self.pose))
             return replace(scan, origin=self.pose)
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         match = register(points, self.pose, self.prediction_covariance(), self.map, self.cfg)
-        self.match_seconds.append(time.perf_counter() - t0)
+        self.match_seconds.append(time.thread_time() - t0)
         if match.accepted:
             self.accepted += 1
             self.calibration.update(*self._rolled, wrap_angle(match.pose[2] - self.pose[2]))
@@ -172,6 +173,7 @@ class ScanMatching(Odometry):
             self.map.add(transform(points, self.pose))
         else:
             self.rejected[match.reason] = self.rejected.get(match.reason, 0) + 1
+        self.correct_seconds.append(time.thread_time() - t0)
         return replace(scan, origin=self.pose)
 
     def summary(self) -> dict:

@@ -3,8 +3,8 @@
 Each cell (side ``cell`` m) keeps the moments of the points that fell in it (count, sums of x,
 y, x^2, xy, y^2, relative to the map's origin, the first point's cell), so adding a scan costs
 one pass over its points and the memory is bounded by the area seen, not by the number of
-scans. A cell's line is the total-least-squares fit of the points of its 3 x 3 neighbourhood,
-refitted whenever a point lands in that neighbourhood; a cell whose fit is straight (RMS
+scans. A cell's line is the total-least-squares fit of the points of its 3 x 3 neighbourhood
+(whose moments each cell keeps too), refitted whenever a point lands in that neighbourhood; a cell whose fit is straight (RMS
 residual at most ``line_residual`` m, and at least three times as long as wide) has a line,
 the others (corners, clutter too sparse to fit, spots seen by one beam) have none.
 
@@ -43,10 +43,12 @@ class GridMap:
         self.origin: np.ndarray | None = None
         self.keys = np.empty(0, dtype=np.int64)
         self.moments = np.empty((0, MOMENTS))
+        self.block = np.empty((0, MOMENTS))  # the moments of each cell's 3 x 3 neighbourhood
         self.normals = np.empty((0, 2))
         self.offsets = np.empty(0)
         self.straight = np.empty(0, dtype=bool)
-        self._sorted = np.empty(0, dtype=np.int64)  # cell numbers by key
+        self._sorted_keys = np.empty(0, dtype=np.int64)
+        self._sorted = np.empty(0, dtype=np.int64)  # cell numbers in the order of their keys
         self._trees: list[tuple[cKDTree, int]] = []  # (tree, first cell) over consecutive cells
         self._indexed = 0
 
@@ -69,21 +71,38 @@ class GridMap:
         new, inverse = np.unique(ij[:, 0] * _SHIFT + ij[:, 1], return_inverse=True)
         sums = np.zeros((len(new), MOMENTS))
         np.add.at(sums, inverse, terms)
+        old = len(self.keys)
         cells = self._find(new)
         unseen = cells < 0
         if unseen.any():
-            first = len(self.keys)
-            cells[unseen] = first + np.arange(int(unseen.sum()))
-            self.keys = np.concatenate([self.keys, new[unseen]])
-            self.moments = np.concatenate([self.moments, np.zeros((int(unseen.sum()), MOMENTS))])
-            self.normals = np.concatenate([self.normals, np.zeros((int(unseen.sum()), 2))])
-            self.offsets = np.concatenate([self.offsets, np.zeros(int(unseen.sum()))])
-            self.straight = np.concatenate([self.straight, np.zeros(int(unseen.sum()), dtype=bool)])
-            self._sorted = np.argsort(self.keys, kind="stable")
-            self._index(first)
+            cells[unseen] = self._create(new[unseen])
         self.moments[cells] += sums
-        touched = self._find(np.unique((new[:, None] + _NEIGHBOURS[None, :]).ravel()))
-        self._refit(touched[touched >= 0])
+        near = self._find((new[None, :] + _NEIGHBOURS[:, None]).ravel()).reshape(len(_NEIGHBOURS), -1)
+        for ring in near:  # the new points' sums into the blocks of the cells around them (each once)
+            had = (ring >= 0) & (ring < old)
+            self.block[ring[had]] += sums[had]
+        fresh = np.arange(old, len(self.keys))
+        if len(fresh):  # a new cell's block: the moments of the cells around it, this scan's included
+            around = self._find((self.keys[fresh][:, None] + _NEIGHBOURS[None, :]).ravel()).reshape(-1, 9)
+            self.block[fresh] = np.where((around >= 0)[:, :, None], self.moments[np.maximum(around, 0)],
+                                         0.0).sum(axis=1)
+        touched = np.unique(near[(near >= 0) & (near < old)])
+        self._refit(np.concatenate([touched, fresh]))
+
+    def _create(self, keys: np.ndarray) -> np.ndarray:
+        """New empty cells of ``keys`` (sorted, none of them known); returns their numbers."""
+        first, k = len(self.keys), len(keys)
+        cells = first + np.arange(k)
+        self.keys = np.concatenate([self.keys, keys])
+        for name, width in (("moments", MOMENTS), ("block", MOMENTS), ("normals", 2)):
+            setattr(self, name, np.concatenate([getattr(self, name), np.zeros((k, width))]))
+        self.offsets = np.concatenate([self.offsets, np.zeros(k)])
+        self.straight = np.concatenate([self.straight, np.zeros(k, dtype=bool)])
+        at = np.searchsorted(self._sorted_keys, keys)
+        self._sorted_keys = np.insert(self._sorted_keys, at, keys)
+        self._sorted = np.insert(self._sorted, at, cells)
+        self._index(first)
+        return cells
 
     def nearest(self, points: np.ndarray, max_distance: float) -> np.ndarray:
         """The straight cell whose centre is nearest each world-frame point (n, 2), or -1 where
@@ -104,9 +123,8 @@ class GridMap:
         """Cell numbers of ``keys`` (-1 where there is no such cell)."""
         if not len(self.keys):
             return np.full(len(keys), -1, dtype=np.int64)
-        at = np.minimum(np.searchsorted(self.keys, keys, sorter=self._sorted), len(self.keys) - 1)
-        cells = self._sorted[at]
-        return np.where(self.keys[cells] == keys, cells, -1)
+        at = np.minimum(np.searchsorted(self._sorted_keys, keys), len(self.keys) - 1)
+        return np.where(self._sorted_keys[at] == keys, self._sorted[at], -1)
 
     def _index(self, first_new: int) -> None:
         """Trees over the cells' centres after cells from ``first_new`` on were added."""
@@ -124,8 +142,7 @@ class GridMap:
 
     def _refit(self, cells: np.ndarray) -> None:
         """Refit the lines of ``cells`` from the moments of their 3 x 3 neighbourhoods."""
-        near = self._find((self.keys[cells][:, None] + _NEIGHBOURS[None, :]).ravel()).reshape(-1, 9)
-        block = np.where((near >= 0)[:, :, None], self.moments[np.maximum(near, 0)], 0.0).sum(axis=1)
+        block = self.block[cells]
         centre, direction, residual = fit_moments(block)
         spread = (block[:, 3] + block[:, 5]) / block[:, 0] - (centre ** 2).sum(axis=1)  # both variances' sum
         self.straight[cells] = ((block[:, 0] >= 4) & (residual <= self.line_residual ** 2)

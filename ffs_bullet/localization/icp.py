@@ -52,31 +52,37 @@ def register(points: np.ndarray, prior, prior_cov: np.ndarray, grid: GridMap, cf
     """Register robot-frame ``points`` (n, 2) in m against ``grid``, starting from and regularised
     by the predicted pose ``prior`` with covariance ``prior_cov`` (see the module docstring).
 
-    Points are paired with lines (one KD-tree query) within a distance that starts at
-    ``max_distance``, and the Gauss-Newton steps run on those pairs (up to three, until a step moves the pose by less
-    than a hundredth of a cell); then the pairs are made again at half the distance, until a pairing at
-    ``min_distance`` no longer moves the pose (by a tenth of a cell, a point at the scan's median
-    range included). That last pairing's distances judge the match."""
+    Points are paired with lines (one KD-tree query) within ``max_distance``; a round of up to
+    three Gauss-Newton steps runs on the pairs whose distance is within ``max_distance``, the
+    following rounds on those within ``min_distance``. The pairs are made again whenever the
+    pose has moved by half a cell since they were made (a point at the scan's median range
+    included), and the matching ends once a round at ``min_distance`` moved the pose by less
+    than a hundredth of a cell; that round's distances judge the match."""
     prior = np.asarray(prior, dtype=float)
     info_prior = np.linalg.inv(prior_cov)
     pose = prior.copy()
     typical = float(np.median(np.hypot(points[:, 0], points[:, 1]))) if len(points) else 0.0
+
+    def moved(a, b) -> float:
+        return math.hypot(a[0] - b[0], a[1] - b[1]) + typical * abs(wrap_angle(a[2] - b[2]))
+
     reach = cfg.max_distance
+    pairs, paired_at = _Pairs(points, pose, grid, reach), pose.copy()
     hessian, steps, e = info_prior, 0, np.empty(0)
     for _ in range(cfg.iterations):
-        pairs = _pair(points, pose, grid, reach)
         start = pose.copy()
         for _ in range(3):
             steps += 1
-            step, hessian, e = _gauss_newton(pairs, pose, prior, info_prior, reach, cfg.huber)
+            step, hessian, e = pairs.step(pose, prior, info_prior, reach, cfg.huber)
             pose += step
             pose[2] = wrap_angle(pose[2])
-            if math.hypot(step[0], step[1]) + typical * abs(step[2]) < 0.01 * grid.cell:
+            if moved(step, (0.0, 0.0, 0.0)) < 0.01 * grid.cell:
                 break
-        moved = math.hypot(pose[0] - start[0], pose[1] - start[1]) + typical * abs(wrap_angle(pose[2] - start[2]))
-        if reach <= cfg.min_distance and moved < 0.1 * grid.cell:
+        if reach <= cfg.min_distance and moved(pose, start) < 0.01 * grid.cell:
             break
-        reach = max(cfg.min_distance, 0.5 * reach)
+        reach = cfg.min_distance
+        if moved(pose, paired_at) > 0.5 * grid.cell:
+            pairs, paired_at = _Pairs(points, pose, grid, reach), pose.copy()
     matched = len(e)
     rms = float(np.sqrt(np.mean(e * e))) if matched else math.inf
     reason = _judge(pose - prior, prior_cov, matched, len(points), rms, cfg)
@@ -84,30 +90,32 @@ def register(points: np.ndarray, prior, prior_cov: np.ndarray, grid: GridMap, cf
                  accepted=not reason, reason=reason, matched=matched, points=len(points), rms=rms, iterations=steps)
 
 
-def _pair(points: np.ndarray, pose, grid: GridMap, reach: float):
-    """The points (robot frame) that have a straight cell within ``reach`` (m) at ``pose``, with
-    that cell's line (normal, offset)."""
-    idx = grid.nearest(transform(points, pose), reach)
-    ok = idx >= 0
-    return points[ok], grid.normals[idx[ok]], grid.offsets[idx[ok]]
+class _Pairs:
+    """The points (robot frame) that have a straight cell within ``reach`` (m) at ``pose``, each
+    with that cell's line n . p = c; a point's distance to its line at pose (x, y, yaw) is
+    ``cos(yaw) a + sin(yaw) b + n . (x, y) - c``, with ``a = n . p`` and ``b = n x p``."""
 
+    def __init__(self, points: np.ndarray, pose, grid: GridMap, reach: float):
+        idx = grid.nearest(transform(points, pose), reach)
+        ok = idx >= 0
+        p, self.n, self.c = points[ok], grid.normals[idx[ok]], grid.offsets[idx[ok]]
+        self.a = self.n[:, 0] * p[:, 0] + self.n[:, 1] * p[:, 1]
+        self.b = self.n[:, 1] * p[:, 0] - self.n[:, 0] * p[:, 1]
 
-def _gauss_newton(pairs, pose, prior, info_prior, reach: float, huber: float):
-    """One Gauss-Newton step of the point-to-line distances of ``pairs`` within ``reach`` (m)
-    and the prior; returns the step, the normal equations' matrix and the distances used (m)."""
-    points, n, offsets = pairs
-    q = transform(points, pose)
-    e = np.einsum("ij,ij->i", n, q) - offsets
-    near = np.abs(e) <= reach
-    q, n, e = q[near], n[near], e[near]
-    rel = q - pose[:2]
-    jac = np.column_stack([n, n[:, 1] * rel[:, 0] - n[:, 0] * rel[:, 1]])
-    w = np.minimum(1.0, huber / np.maximum(np.abs(e), 1e-12)) / huber ** 2
-    off = pose - prior
-    off[2] = wrap_angle(off[2])
-    hessian = (jac * w[:, None]).T @ jac + info_prior
-    gradient = jac.T @ (w * e) + info_prior @ off
-    return -np.linalg.solve(hessian, gradient), hessian, e
+    def step(self, pose, prior, info_prior, reach: float, huber: float):
+        """One Gauss-Newton step of the distances within ``reach`` (m) and the prior; returns the
+        step, the normal equations' matrix and the distances used (m)."""
+        cos, sin = math.cos(pose[2]), math.sin(pose[2])
+        e = cos * self.a + sin * self.b + self.n @ pose[:2] - self.c
+        near = np.abs(e) <= reach
+        e = e[near]
+        jac = np.column_stack([self.n[near], cos * self.b[near] - sin * self.a[near]])
+        w = np.minimum(1.0, huber / np.maximum(np.abs(e), 1e-12)) / huber ** 2
+        off = pose - prior
+        off[2] = wrap_angle(off[2])
+        hessian = (jac.T * w) @ jac + info_prior
+        gradient = jac.T @ (w * e) + info_prior @ off
+        return -np.linalg.solve(hessian, gradient), hessian, e
 
 
 def _judge(correction: np.ndarray, prior_cov: np.ndarray, matched: int, points: int, rms: float,
