@@ -2,9 +2,12 @@
 
 Each fault runs as its own resumable batch (paired starts, the same seed for every fault), so a
 killed run continues where it stopped. Writes ``fault_matrix.csv`` and ``fault_matrix.md`` into
-the output folder and prints the Markdown table.
+the output folder and prints the Markdown table. ``--localization`` runs every trial on that
+pose estimate (the pose faults then act at the wheel encoders), ``--controllers`` and
+``--only`` (faults whose label contains one of the comma-separated words) run a part.
 
     python scripts/fault_matrix.py [--out out/fault_matrix] [--trials 2] [--sources A,B,C]
+        [--localization truth|odometry|scan-matching] [--controllers ffs] [--only pose,slip]
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from ffs_bullet.experiments.batch import Batch, run_batch
 from ffs_bullet.experiments.faults import FaultSpec
 from ffs_bullet.experiments.metrics import summarize
 from ffs_bullet.experiments.trial import TrialSettings
+from ffs_bullet.localization import DEFAULT_MODE, LocalizationConfig
 
 FAULTS = {
     "none": FaultSpec(),
@@ -40,17 +44,26 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=2, help="trials per source, controller and fault")
     parser.add_argument("--seed", type=int, default=8)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--localization", default=DEFAULT_MODE, help="the pose every trial drives on")
+    parser.add_argument("--controllers", default=",".join(CONTROLLERS))
+    parser.add_argument("--only", help="comma-separated words: run the faults whose label has one")
     args = parser.parse_args()
     out = Path(args.out)
+    controllers = tuple(args.controllers.split(","))
+    localization = LocalizationConfig(mode=args.localization)
+    words = args.only.split(",") if args.only else [""]
     rows = []
     for label, spec in FAULTS.items():
-        batch = Batch(world=args.world, controllers=CONTROLLERS, sources=tuple(args.sources.split(",")),
-                      trials=args.trials, seed=args.seed, settings=TrialSettings(faults=spec))
+        if not any(w in label for w in words):
+            continue
+        batch = Batch(world=args.world, controllers=controllers, sources=tuple(args.sources.split(",")),
+                      trials=args.trials, seed=args.seed,
+                      settings=TrialSettings(faults=spec, localization=localization))
         folder = out / label.replace(" ", "_").replace("%", "pc").replace("/", "_").replace(",", "")
         print(f"{label}: {folder}", flush=True)
         run = run_batch(batch, folder, workers=args.workers)
-        summary = summarize(run.rows, list(CONTROLLERS))
-        for controller in CONTROLLERS:
+        summary = summarize(run.rows, list(controllers))
+        for controller in controllers:
             s = summary[controller]
             rows.append({"fault": label, "controller": controller, "trials": s["trials"],
                          "success_rate": s["success_rate"], "cost_indicator_median": s["cost_indicator_median"],
@@ -60,19 +73,19 @@ def main() -> None:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    table = markdown(rows)
+    table = markdown(rows, controllers)
     (out / "fault_matrix.md").write_text(table)
     print(table)
 
 
-def markdown(rows: list[dict]) -> str:
+def markdown(rows: list[dict], controllers=CONTROLLERS) -> str:
     """Success rate and median cost indicator, a row per fault and a column per controller."""
     faults = list(dict.fromkeys(r["fault"] for r in rows))
     cell = {(r["fault"], r["controller"]): r for r in rows}
-    lines = ["| fault | " + " | ".join(CONTROLLERS) + " |", "|---|" + "---|" * len(CONTROLLERS)]
+    lines = ["| fault | " + " | ".join(controllers) + " |", "|---|" + "---|" * len(controllers)]
     for f in faults:
         parts = []
-        for c in CONTROLLERS:
+        for c in controllers:
             r = cell[(f, c)]
             median = r["cost_indicator_median"]
             parts.append(f"{100 * r['success_rate']:.0f} % / {median:.2f}" if median is not None else

@@ -32,8 +32,8 @@ lower edge of the paper's [1, 5] bins, and no trial scores below 1.
 
 Randomness: one ``SeedSequence([seed, trial])`` per trial, split into independent streams for
 the start, the sensors, the controller, the faults and the localization (the encoders' errors),
-so the same seed and trial give the same
-trajectory bit for bit, and the same start for every controller (a paired comparison).
+so the same seed and trial give the same trajectory bit for bit, and the same start (and the
+same wheels) for every controller (a paired comparison).
 """
 
 from __future__ import annotations
@@ -55,7 +55,8 @@ from ..sim.scene import Scene, SimConfig
 from ..world import SUCCESS_RADIUS_M, FloorPlan, load_world, sample_starts
 from .recording import TrajectoryLog
 
-STREAMS = ("start", "sensors", "controller", "faults", "localization")  # append only: the spawned streams keep their order
+#: The trial's random streams in the order they are spawned (append only: a new one leaves the others as they were).
+STREAMS = ("start", "sensors", "controller", "faults", "localization")
 
 
 @dataclass(frozen=True)

@@ -47,26 +47,30 @@ class MatcherConfig:
 
     Map: cells of ``cell`` m hold the moments of the laser points that fell in them; a cell's
     line is the total-least-squares fit of its 3 x 3 neighbourhood, used where that fit's RMS
-    residual is at most ``line_residual`` (m). Matching: up to ``iterations`` Gauss-Newton
-    steps on the point-to-line distances of the scan's points within ``max_distance`` (m) of a
-    cell (then of ``min_distance``), with a Huber weight beyond ``huber`` (m) and the
-    odometry's prediction as a prior. Prediction: the odometry's error grows by
-    ``odometry_sigma`` (fraction of the wheel travel) in position and ``odometry_yaw_sigma``
-    (rad per m of wheel travel) in heading. Rejection: a match is refused (the prediction is
-    kept and the scan stays out of the map) when fewer than ``min_matched`` points or less than
-    ``min_overlap`` of the scan's hits found a line, when their RMS distance exceeds
-    ``max_rms`` (m), or when the correction is beyond ``gate`` (squared Mahalanobis distance)
-    under the prediction's uncertainty plus ``gate_floor_xy`` (m) and ``gate_floor_yaw`` (rad).
-    ``reach`` (m) is how far the scans used for matching are cast."""
+    residual is at most ``line_residual`` (m). An accepted scan joins the map when the robot is
+    ``keyframe_distance`` (m) or farther from where the last scan that joined was taken (the
+    scans of a robot turning on the spot add only their matching errors to a 360-degree
+    laser's map). Matching: points pair with the line of the nearest cell within
+    ``max_distance`` (m); up to ``rounds`` rounds of Gauss-Newton steps on their distances,
+    the first on the pairs within ``max_distance``, the others within ``min_distance`` (m), with
+    a Huber weight beyond ``huber`` (m) and the odometry's prediction as a prior, whose error
+    grows by ``odometry_sigma`` (fraction of the wheel travel) in position and
+    ``odometry_yaw_sigma`` (rad per m of wheel travel) in heading. Rejection: a match is refused
+    (the prediction is kept and the scan stays out of the map) when fewer than ``min_matched``
+    points or less than ``min_overlap`` of the scan's hits lie within ``min_distance`` of a
+    line, when their RMS distance exceeds ``max_rms`` (m), or when the correction is beyond
+    ``gate`` (squared Mahalanobis distance) under the prediction's covariance plus
+    ``gate_floor_xy`` (m) and ``gate_floor_yaw`` (rad). ``reach`` (m) is how far the scans used
+    for matching are cast."""
 
     cell: float = 0.05
     line_residual: float = 0.015
-    iterations: int = 12
+    rounds: int = 12
     max_distance: float = 0.3
     min_distance: float = 0.1
     huber: float = 0.02
     odometry_sigma: float = 0.02
-    odometry_yaw_sigma: float = 0.1
+    odometry_yaw_sigma: float = 0.25
     min_matched: int = 30
     min_overlap: float = 0.15
     max_rms: float = 0.03
@@ -74,15 +78,16 @@ class MatcherConfig:
     gate_floor_xy: float = 0.05
     gate_floor_yaw: float = math.radians(2.0)
     reach: float = 10.0
+    keyframe_distance: float = 0.1
 
     def __post_init__(self):
         _check(self, {
-            "cell": (0.005, 1.0, False), "line_residual": (1e-4, 1.0, False), "iterations": (1, 100, True),
+            "cell": (0.005, 1.0, False), "line_residual": (1e-4, 1.0, False), "rounds": (1, 100, True),
             "max_distance": (0.01, 5.0, False), "min_distance": (0.005, 5.0, False), "huber": (1e-4, 1.0, False),
             "odometry_sigma": (0.0, 1.0, False), "odometry_yaw_sigma": (0.0, 10.0, False),
             "min_matched": (3, 100_000, True), "min_overlap": (0.0, 1.0, False), "max_rms": (1e-4, 1.0, False),
             "gate": (0.1, 1e6, False), "gate_floor_xy": (0.0, 10.0, False), "gate_floor_yaw": (0.0, math.pi, False),
-            "reach": (0.5, 100.0, False)}, "localization.matcher")
+            "reach": (0.5, 100.0, False), "keyframe_distance": (0.0, 10.0, False)}, "localization.matcher")
         if self.min_distance > self.max_distance:
             raise InputError(f"expected min_distance <= max_distance ({self.max_distance:g}), got "
                              f"{self.min_distance:g}", key="localization.matcher.min_distance")

@@ -29,15 +29,17 @@ import numpy as np
 from ..observation import LaserScan
 from .config import LocalizationConfig, MatcherConfig
 from ..motion.kinematics import wrap_angle
-from .calibration import HeadingCalibration
+from .calibration import OdometryCalibration
 from .encoders import Encoders, WheelFaults, integrate
 from .gridmap import GridMap
 from .icp import register, transform
 
 Pose = tuple[float, float, float]
 #: Uncertainty (m, rad) of a prediction that has not moved since its last accepted match.
-PREDICTION_FLOOR_XY = 0.002
-PREDICTION_FLOOR_YAW = 0.002
+PREDICTION_FLOOR_XY = 0.005
+PREDICTION_FLOOR_YAW = 0.01
+#: Shortest predicted displacement (m) whose correction calibrates the odometry's distances.
+MIN_DISPLACEMENT = 0.05
 _FLOOR = np.diag([PREDICTION_FLOOR_XY ** 2, PREDICTION_FLOOR_XY ** 2, PREDICTION_FLOOR_YAW ** 2])
 
 
@@ -118,7 +120,13 @@ class Odometry(PoseEstimator):
 
 
 class ScanMatching(Odometry):
-    """Odometry corrected at every scan by point-to-line ICP against the estimator's own grid map."""
+    """Odometry corrected at every scan by point-to-line ICP against the estimator's own grid map
+    (:mod:`.icp`, :mod:`.gridmap`), its errors calibrated from the corrections (:mod:`.calibration`).
+
+    The prediction's covariance is the last accepted match's plus the odometry's error over the
+    wheel travel since (``odometry_sigma``, ``odometry_yaw_sigma``) and a floor
+    (``PREDICTION_FLOOR_XY``, ``PREDICTION_FLOOR_YAW``: the physics slips a little even where the
+    wheels barely turn, as when the robot stops turning). A rejected match keeps the prediction."""
 
     mode = "scan-matching"
 
@@ -130,17 +138,18 @@ class ScanMatching(Odometry):
         self.covariance = _FLOOR
         self._travel_at_fix = 0.0
         enc = self.config.encoder
-        self.calibration = HeadingCalibration(enc.scale_error / math.sqrt(2.0),
-                                              math.hypot(enc.scale_error / math.sqrt(2.0), enc.track_error),
-                                              self.encoders.track)
+        half = enc.scale_error / math.sqrt(2.0)  # sigma of a half difference and of a mean of two errors
+        self.calibration = OdometryCalibration((half, math.hypot(half, enc.track_error)), half, self.encoders.track)
         self._rolled = [0.0, 0.0]  # (left, right) travel (m, as counted) since the last accepted match
+        self._fix = self.pose  # the pose of the last accepted match
+        self._keyframe = self.pose  # the pose of the last scan added to the map
         self.rejected: dict[str, int] = {}
         self.accepted = 0
         self.match_seconds: list[float] = []  # CPU time of each registration (s)
         self.correct_seconds: list[float] = []  # and of each whole correction, the map's update included
 
     def _calibrated(self, left: float, right: float) -> tuple[float, float]:
-        """The travels (m) with the heading calibration learnt from the matches applied."""
+        """The travels (m) with the calibration learnt from the matches applied."""
         self._rolled[0] += left
         self._rolled[1] += right
         return self.calibration.apply(left, right)
@@ -158,29 +167,52 @@ class ScanMatching(Odometry):
         r, a = scan.ranges[hit], scan.angles[hit]
         points = np.column_stack([r * np.cos(a), r * np.sin(a)])
         if not len(self.map):
-            self.map.add(transform(points, self.pose))
+            self._add_to_map(points)
             return replace(scan, origin=self.pose)
         t0 = time.thread_time()
-        match = register(points, self.pose, self.prediction_covariance(), self.map, self.cfg)
+        predicted = self.prediction_covariance()
+        match = register(points, self.pose, predicted, self.map, self.cfg)
         self.match_seconds.append(time.thread_time() - t0)
         if match.accepted:
             self.accepted += 1
-            self.calibration.update(*self._rolled, wrap_angle(match.pose[2] - self.pose[2]))
+            self._calibrate(match, predicted)
             self._rolled = [0.0, 0.0]
-            self.pose = match.pose
+            self.pose = self._fix = match.pose
             self.covariance = match.covariance + _FLOOR
             self._travel_at_fix = self.travel
-            self.map.add(transform(points, self.pose))
+            if math.dist(self.pose[:2], self._keyframe[:2]) >= self.cfg.keyframe_distance:
+                self._add_to_map(points)
         else:
             self.rejected[match.reason] = self.rejected.get(match.reason, 0) + 1
         self.correct_seconds.append(time.thread_time() - t0)
         return replace(scan, origin=self.pose)
 
+    def _add_to_map(self, points: np.ndarray) -> None:
+        """Add a scan's robot-frame points at the current pose to the map."""
+        self.map.add(transform(points, self.pose))
+        self._keyframe = self.pose
+
+    def _calibrate(self, match, predicted: np.ndarray) -> None:
+        """Learn the odometry's errors from the correction ``match`` makes to the prediction
+        (of covariance ``predicted``); the distance only if the scan pinned the position along
+        the predicted displacement ten times better than the prediction did."""
+        self.calibration.update_heading(*self._rolled, wrap_angle(match.pose[2] - self.pose[2]))
+        moved = np.subtract(self.pose[:2], self._fix[:2])
+        length = math.hypot(*moved)
+        if length < MIN_DISPLACEMENT:
+            return
+        u = moved / length
+        seen = float(u @ match.information[:2, :2] @ u)
+        if seen > 10.0 * float(u @ np.linalg.inv(predicted)[:2, :2] @ u):
+            correction = float(np.subtract(match.pose[:2], self.pose[:2]) @ u)
+            self.calibration.update_distance(length, correction, 1.0 / math.sqrt(seen) + PREDICTION_FLOOR_XY)
+
     def summary(self) -> dict:
         ms = 1000.0 * np.array(self.match_seconds)
-        return {**super().summary(), "calibration": self.calibration.summary(), "matches": len(ms), "accepted": self.accepted, "rejected": dict(self.rejected),
+        return {**super().summary(), "calibration": self.calibration.summary(), "matches": len(ms),
+                "accepted": self.accepted, "rejected": dict(self.rejected), "map_cells": len(self.map),
                 "match_ms_p50": float(np.median(ms)) if len(ms) else math.nan,
-                "match_ms_max": float(ms.max()) if len(ms) else math.nan, "map_cells": len(self.map)}
+                "match_ms_max": float(ms.max()) if len(ms) else math.nan}
 
 
 #: The estimators that read the wheels, by mode.

@@ -2,9 +2,9 @@
 
 :func:`register` moves the pose (x, y, yaw) so that the scan's points lie on the map's lines:
 Gauss-Newton on the point-to-line distances, each point paired with the line of the nearest
-straight cell (:meth:`GridMap.nearest`) within a distance that shrinks from ``max_distance`` to
-``min_distance``, with a Huber weight (scale ``huber`` m, also the distances' sigma) and the
-prediction's Gaussian prior added to the normal equations. The prior keeps the directions the
+straight cell (:meth:`GridMap.nearest`), on the pairs within ``max_distance`` first and then
+within ``min_distance``, with a Huber weight (scale ``huber`` m, also the distances' sigma) and
+the prediction's Gaussian prior added to the normal equations. The prior keeps the directions the
 scan cannot see where the odometry put them (along a corridor without features the match
 would otherwise slide), and is negligible where hundreds of points constrain the pose.
 
@@ -29,17 +29,19 @@ from .gridmap import GridMap
 @dataclass(frozen=True)
 class Match:
     """The outcome of one registration: the fitted ``pose`` and its ``covariance`` (3 x 3, m and
-    rad), whether it is ``accepted`` and, if not, the ``reason``; ``matched`` points on lines out
-    of ``points``, their ``rms`` distance (m) and the Gauss-Newton ``iterations`` run."""
+    rad), the ``information`` (3 x 3) the scan alone gave, whether it is ``accepted`` and, if
+    not, the ``reason``; ``matched`` points on lines out of ``points``, their ``rms`` distance
+    (m) and the Gauss-Newton ``steps`` taken."""
 
     pose: tuple[float, float, float]
     covariance: np.ndarray
+    information: np.ndarray
     accepted: bool
     reason: str
     matched: int
     points: int
     rms: float
-    iterations: int
+    steps: int
 
 
 def transform(points: np.ndarray, pose) -> np.ndarray:
@@ -55,21 +57,23 @@ def register(points: np.ndarray, prior, prior_cov: np.ndarray, grid: GridMap, cf
     Points are paired with lines (one KD-tree query) within ``max_distance``; a round of up to
     three Gauss-Newton steps runs on the pairs whose distance is within ``max_distance``, the
     following rounds on those within ``min_distance``. The pairs are made again whenever the
-    pose has moved by half a cell since they were made (a point at the scan's median range
-    included), and the matching ends once a round at ``min_distance`` moved the pose by less
-    than a hundredth of a cell; that round's distances judge the match."""
+    pose has moved a point of the scan by half a cell since they were made, and the matching
+    ends once a round at ``min_distance`` moved the pose by less than a hundredth of a cell (a
+    point at the scan's median range included); that round's distances judge the match."""
     prior = np.asarray(prior, dtype=float)
     info_prior = np.linalg.inv(prior_cov)
     pose = prior.copy()
-    typical = float(np.median(np.hypot(points[:, 0], points[:, 1]))) if len(points) else 0.0
+    ranges = np.hypot(points[:, 0], points[:, 1])
+    typical = float(np.median(ranges)) if len(points) else 0.0
+    far = float(ranges.max()) if len(points) else 0.0
 
-    def moved(a, b) -> float:
-        return math.hypot(a[0] - b[0], a[1] - b[1]) + typical * abs(wrap_angle(a[2] - b[2]))
+    def moved(a, b, lever: float = typical) -> float:
+        return math.hypot(a[0] - b[0], a[1] - b[1]) + lever * abs(wrap_angle(a[2] - b[2]))
 
     reach = cfg.max_distance
     pairs, paired_at = _Pairs(points, pose, grid, reach), pose.copy()
     hessian, steps, e = info_prior, 0, np.empty(0)
-    for _ in range(cfg.iterations):
+    for _ in range(cfg.rounds):
         start = pose.copy()
         for _ in range(3):
             steps += 1
@@ -81,13 +85,14 @@ def register(points: np.ndarray, prior, prior_cov: np.ndarray, grid: GridMap, cf
         if reach <= cfg.min_distance and moved(pose, start) < 0.01 * grid.cell:
             break
         reach = cfg.min_distance
-        if moved(pose, paired_at) > 0.5 * grid.cell:
+        if moved(pose, paired_at, far) > 0.5 * grid.cell:
             pairs, paired_at = _Pairs(points, pose, grid, reach), pose.copy()
     matched = len(e)
     rms = float(np.sqrt(np.mean(e * e))) if matched else math.inf
     reason = _judge(pose - prior, prior_cov, matched, len(points), rms, cfg)
     return Match(pose=(float(pose[0]), float(pose[1]), float(pose[2])), covariance=np.linalg.inv(hessian),
-                 accepted=not reason, reason=reason, matched=matched, points=len(points), rms=rms, iterations=steps)
+                 information=hessian - info_prior, accepted=not reason, reason=reason, matched=matched,
+                 points=len(points), rms=rms, steps=steps)
 
 
 class _Pairs:

@@ -116,3 +116,52 @@ def test_pose_noise_jitters_a_pose_sensor_but_only_drifts_wheel_odometry():
         jumps[mode] = np.max(np.abs(est_step - true_step))
     assert jumps["truth"] > 0.1  # 5 cm sigma on every tick
     assert jumps["odometry"] < 0.04  # 5 cm per square-root metre: 8 mm sigma on a tick of 2.5 cm
+
+
+class Wheels:
+    """Wheel angles (rad) set by hand, and the robot geometry the estimators read."""
+
+    def __init__(self):
+        from ffs_bullet.sim.robot import RobotSpec
+
+        self.robot = RobotSpec.from_urdf()
+        self.angles = (0.0, 0.0)
+
+    def wheel_angles(self):
+        return self.angles
+
+    def roll(self, distance):
+        step = distance / self.robot.wheel_radius
+        self.angles = (self.angles[0] + step, self.angles[1] + step)
+
+
+def test_scan_matching_corrects_the_odometry_and_maps_only_accepted_scans_that_moved():
+    from localization.rooms import CORRIDOR, ROOM
+    from ffs_bullet.mapping import synthetic_scan
+
+    wheels, start = Wheels(), (1.0, 2.0, 0.0)
+    cfg = LocalizationConfig(mode="scan-matching", encoder=EncoderConfig(scale_error=0.05, track_error=0.0))
+    est = make_estimator(cfg, wheels, start, np.random.default_rng(2))
+
+    def scan_from(faces, pose):
+        return synthetic_scan(faces, pose, sigma=0.01, rng=np.random.default_rng(int(100 * pose[0])))
+
+    est.correct(scan_from(ROOM, start))  # the first scan seeds the map at the start pose
+    cells = len(est.map)
+    est.correct(scan_from(ROOM, start))  # the robot has not moved: nothing new for the map
+    assert len(est.map) == cells and est.accepted == 1
+    true = start
+    for _ in range(6):  # 30 cm a step; the encoders read 5 % wrong
+        wheels.roll(0.3)
+        est.tick()
+        true = (true[0] + 0.3, true[1], 0.0)
+        scan = est.correct(scan_from(ROOM, true))
+        assert scan.origin == est.pose
+        assert math.dist(est.pose[:2], true[:2]) < 0.01 and abs(est.pose[2]) < math.radians(0.3)
+    dead = est.dead_reckoning  # the wheels alone
+    assert math.dist(dead[:2], true[:2]) > 0.03 or abs(dead[2]) > math.radians(2.0)
+    assert len(est.map) > cells and est.accepted == 7
+    wheels.roll(0.3)
+    before, cells = est.tick(), len(est.map)
+    est.correct(scan_from(CORRIDOR, (20.0, 1.0, 0.0)))  # a scan of another place: rejected
+    assert est.pose == before and len(est.map) == cells and sum(est.rejected.values()) == 1
