@@ -7,7 +7,7 @@ Writes ``localization.csv`` (a row per trial), ``localization.md`` (the table) a
 prints the table. Rerun with the same arguments to resume.
 
     python scripts/localization_study.py [--out out/localization] [--worlds steinman6,office]
-        [--starts 20] [--seed 0] [--workers 2]
+        [--starts 20] [--mode-starts odometry=8] [--seed 0] [--workers 2]
 """
 
 from __future__ import annotations
@@ -39,16 +39,19 @@ def main() -> None:
     parser.add_argument("--worlds", default="steinman6,office")
     parser.add_argument("--starts", type=int, default=20, help="starts per world, spread over its sources")
     parser.add_argument("--modes", default=",".join(MODES))
+    parser.add_argument("--mode-starts", default="", metavar="MODE=N[,MODE=N]",
+                        help="fewer starts for some localizations (their trials are the first of the others')")
     parser.add_argument("--controller", default="ffs")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     out = Path(args.out)
+    starts = {m: int(n) for m, _, n in (item.partition("=") for item in args.mode_starts.split(",") if item)}
     rows = []
     for world in args.worlds.split(","):
         sources = load_world(world).source_names
-        trials = math.ceil(args.starts / len(sources))
         for mode in args.modes.split(","):
+            trials = math.ceil(starts.get(mode, args.starts) / len(sources))
             batch = Batch(world=world, controllers=(args.controller,), sources=tuple(sources), trials=trials,
                           seed=args.seed, settings=TrialSettings(localization=LocalizationConfig(mode=mode)))
             print(f"{world}, {mode}: {trials * len(sources)} trials", flush=True)
