@@ -6,7 +6,7 @@ Lengths in m, angles in rad; errors of the encoder model are fractions (0.01 = 1
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 from ..config import check_number, did_you_mean
 from ..errors import InputError
@@ -18,9 +18,9 @@ DEFAULT_MODE = "truth"
 
 
 def _check(obj, limits: dict, prefix: str) -> None:
-    for f in fields(obj):
-        low, high, integer = limits[f.name]
-        check_number(getattr(obj, f.name), None, f"{prefix}.{f.name}", low=low, high=high, integer=integer)
+    """Each numeric field named in ``limits`` (name -> low, high, integer) within its limits."""
+    for name, (low, high, integer) in limits.items():
+        check_number(getattr(obj, name), None, f"{prefix}.{name}", low=low, high=high, integer=integer)
 
 
 @dataclass(frozen=True)
@@ -61,7 +61,8 @@ class MatcherConfig:
     line, when their RMS distance exceeds ``max_rms`` (m), or when the correction is beyond
     ``gate`` (squared Mahalanobis distance) under the prediction's covariance plus
     ``gate_floor_xy`` (m) and ``gate_floor_yaw`` (rad). ``reach`` (m) is how far the scans used
-    for matching are cast."""
+    for matching are cast. ``calibrate`` learns the odometry's systematic errors from the
+    accepted matches (:mod:`.calibration`)."""
 
     cell: float = 0.05
     line_residual: float = 0.015
@@ -79,6 +80,7 @@ class MatcherConfig:
     gate_floor_yaw: float = math.radians(2.0)
     reach: float = 10.0
     keyframe_distance: float = 0.1
+    calibrate: bool = True
 
     def __post_init__(self):
         _check(self, {
@@ -88,6 +90,8 @@ class MatcherConfig:
             "min_matched": (3, 100_000, True), "min_overlap": (0.0, 1.0, False), "max_rms": (1e-4, 1.0, False),
             "gate": (0.1, 1e6, False), "gate_floor_xy": (0.0, 10.0, False), "gate_floor_yaw": (0.0, math.pi, False),
             "reach": (0.5, 100.0, False), "keyframe_distance": (0.0, 10.0, False)}, "localization.matcher")
+        if not isinstance(self.calibrate, bool):
+            raise InputError(f"expected true or false, got {self.calibrate!r}", key="localization.matcher.calibrate")
         if self.min_distance > self.max_distance:
             raise InputError(f"expected min_distance <= max_distance ({self.max_distance:g}), got "
                              f"{self.min_distance:g}", key="localization.matcher.min_distance")

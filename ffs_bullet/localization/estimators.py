@@ -149,7 +149,8 @@ class ScanMatching(Odometry):
         self.correct_seconds: list[float] = []  # and of each whole correction, the map's update included
 
     def _calibrated(self, left: float, right: float) -> tuple[float, float]:
-        """The travels (m) with the calibration learnt from the matches applied."""
+        """The travels (m) with the calibration learnt from the matches applied (none learnt
+        unless ``calibrate``)."""
         self._rolled[0] += left
         self._rolled[1] += right
         return self.calibration.apply(left, right)
@@ -175,7 +176,8 @@ class ScanMatching(Odometry):
         self.match_seconds.append(time.thread_time() - t0)
         if match.accepted:
             self.accepted += 1
-            self._calibrate(match, predicted)
+            if self.cfg.calibrate:
+                self._calibrate(match, predicted)
             self._rolled = [0.0, 0.0]
             self.pose = self._fix = match.pose
             self.covariance = match.covariance + _FLOOR

@@ -84,3 +84,11 @@ def test_settings_are_validated(make, key):
 def test_an_unknown_mode_gets_a_hint():
     with pytest.raises(InputError, match="did you mean 'scan-matching'"):
         LocalizationConfig(mode="scan_matching")
+
+
+def test_the_pose_faults_become_wheel_faults():
+    from ffs_bullet.experiments.faults import FaultSpec
+
+    wheel = FaultSpec(pose_noise=0.05, pose_yaw_noise=0.02, pose_drift=0.01).wheel_faults(cruise_speed=0.5)
+    assert wheel == WheelFaults(travel_noise=0.05, heading_noise=0.02, left_scale=0.02)
+    assert not FaultSpec(wheel_slip=0.3).wheel_faults(0.5).noisy

@@ -165,3 +165,22 @@ def test_scan_matching_corrects_the_odometry_and_maps_only_accepted_scans_that_m
     before, cells = est.tick(), len(est.map)
     est.correct(scan_from(CORRIDOR, (20.0, 1.0, 0.0)))  # a scan of another place: rejected
     assert est.pose == before and len(est.map) == cells and sum(est.rejected.values()) == 1
+
+
+@pytest.mark.parametrize("calibrate", [True, False])
+def test_the_odometry_is_calibrated_from_the_matches_only_when_asked(calibrate):
+    from localization.rooms import ROOM
+    from ffs_bullet.localization import MatcherConfig
+    from ffs_bullet.mapping import synthetic_scan
+
+    wheels, start = Wheels(), (1.0, 2.0, 0.0)
+    cfg = LocalizationConfig(mode="scan-matching", encoder=EncoderConfig(scale_error=0.05, track_error=0.0),
+                             matcher=MatcherConfig(calibrate=calibrate))
+    est = make_estimator(cfg, wheels, start, np.random.default_rng(2))
+    for k in range(5):
+        true = (start[0] + 0.3 * k, start[1], 0.0)
+        est.correct(synthetic_scan(ROOM, true, sigma=0.01, rng=np.random.default_rng(k)))
+        wheels.roll(0.3)
+        est.tick()
+    updates = est.calibration.updates
+    assert (updates["heading"] > 0) == calibrate and (est.calibration.heading.any()) == calibrate
