@@ -7,7 +7,7 @@ Writes ``localization.csv`` (a row per trial), ``localization.md`` (the table) a
 prints the table. Rerun with the same arguments to resume.
 
     python scripts/localization_study.py [--out out/localization] [--worlds steinman6,office]
-        [--starts 20] [--mode-starts odometry=8] [--seed 0] [--workers 2]
+        [--starts 20] [--mode-starts odometry=8] [--matcher calibrate=false] [--seed 0] [--workers 2]
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 from ffs_bullet import __version__  # noqa: E402
 from ffs_bullet.experiments.batch import Batch, run_batch  # noqa: E402
 from ffs_bullet.experiments.trial import TrialSettings  # noqa: E402
-from ffs_bullet.localization import MODES, LocalizationConfig  # noqa: E402
+from ffs_bullet.localization import MODES, LocalizationConfig, MatcherConfig  # noqa: E402
 from ffs_bullet.world import load_world  # noqa: E402
 
 COLOURS = {"truth": "#1f5fbf", "odometry": "#d62728", "scan-matching": "#2ca02c"}
@@ -42,18 +42,22 @@ def main() -> None:
     parser.add_argument("--mode-starts", default="", metavar="MODE=N[,MODE=N]",
                         help="fewer starts for some localizations (their trials are the first of the others')")
     parser.add_argument("--controller", default="ffs")
+    parser.add_argument("--matcher", action="append", default=[], metavar="NAME=VALUE",
+                        help="a scan-matcher setting (repeatable), e.g. calibrate=false")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     out = Path(args.out)
     starts = {m: int(n) for m, _, n in (item.partition("=") for item in args.mode_starts.split(",") if item)}
+    matcher = MatcherConfig(**dict(_setting(item) for item in args.matcher))
     rows = []
     for world in args.worlds.split(","):
         sources = load_world(world).source_names
         for mode in args.modes.split(","):
             trials = math.ceil(starts.get(mode, args.starts) / len(sources))
             batch = Batch(world=world, controllers=(args.controller,), sources=tuple(sources), trials=trials,
-                          seed=args.seed, settings=TrialSettings(localization=LocalizationConfig(mode=mode)))
+                          seed=args.seed,
+                          settings=TrialSettings(localization=LocalizationConfig(mode=mode, matcher=matcher)))
             print(f"{world}, {mode}: {trials * len(sources)} trials", flush=True)
             for r in run_batch(batch, out / world / mode, workers=args.workers).rows:
                 rows.append(flatten(r, world, mode))
@@ -66,6 +70,12 @@ def main() -> None:
     (out / "localization.md").write_text(table)
     figure(rows, out / "localization.png")
     print(table)
+
+
+def _setting(item: str) -> tuple[str, object]:
+    name, _, text = item.partition("=")
+    value = {"true": True, "false": False}.get(text.strip().lower())
+    return name.strip(), value if value is not None else (int(text) if text.strip().isdigit() else float(text))
 
 
 def flatten(row: dict, world: str, mode: str) -> dict:

@@ -48,9 +48,9 @@ class MatcherConfig:
     Map: cells of ``cell`` m hold the moments of the laser points that fell in them; a cell's
     line is the total-least-squares fit of its 3 x 3 neighbourhood, used where that fit's RMS
     residual is at most ``line_residual`` (m). An accepted scan joins the map when the robot is
-    ``keyframe_distance`` (m) or farther from where the last scan that joined was taken (the
-    scans of a robot turning on the spot add only their matching errors to a 360-degree
-    laser's map). Matching: points pair with the line of the nearest cell within
+    ``keyframe_distance`` (m) or farther from where the last scan that joined was taken, or has
+    turned by ``keyframe_angle`` (rad) since (a turn puts the beams on new spots of the walls;
+    a scan from where the last one was taken adds only its matching error again). Matching: points pair with the line of the nearest cell within
     ``max_distance`` (m); up to ``rounds`` rounds of Gauss-Newton steps on their distances,
     the first on the pairs within ``max_distance``, the others within ``min_distance`` (m), with
     a Huber weight beyond ``huber`` (m) and the odometry's prediction as a prior, whose error
@@ -79,7 +79,8 @@ class MatcherConfig:
     gate_floor_xy: float = 0.05
     gate_floor_yaw: float = math.radians(2.0)
     reach: float = 10.0
-    keyframe_distance: float = 0.1
+    keyframe_distance: float = 0.05
+    keyframe_angle: float = math.radians(0.5)
     calibrate: bool = True
 
     def __post_init__(self):
@@ -89,7 +90,8 @@ class MatcherConfig:
             "odometry_sigma": (0.0, 1.0, False), "odometry_yaw_sigma": (0.0, 10.0, False),
             "min_matched": (3, 100_000, True), "min_overlap": (0.0, 1.0, False), "max_rms": (1e-4, 1.0, False),
             "gate": (0.1, 1e6, False), "gate_floor_xy": (0.0, 10.0, False), "gate_floor_yaw": (0.0, math.pi, False),
-            "reach": (0.5, 100.0, False), "keyframe_distance": (0.0, 10.0, False)}, "localization.matcher")
+            "reach": (0.5, 100.0, False), "keyframe_distance": (0.0, 10.0, False),
+            "keyframe_angle": (0.0, math.pi, False)}, "localization.matcher")
         if not isinstance(self.calibrate, bool):
             raise InputError(f"expected true or false, got {self.calibrate!r}", key="localization.matcher.calibrate")
         if self.min_distance > self.max_distance:

@@ -182,7 +182,9 @@ class ScanMatching(Odometry):
             self.pose = self._fix = match.pose
             self.covariance = match.covariance + _FLOOR
             self._travel_at_fix = self.travel
-            if math.dist(self.pose[:2], self._keyframe[:2]) >= self.cfg.keyframe_distance:
+            last = self._keyframe
+            if (math.dist(self.pose[:2], last[:2]) >= self.cfg.keyframe_distance
+                    or abs(wrap_angle(self.pose[2] - last[2])) >= self.cfg.keyframe_angle):
                 self._add_to_map(points)
         else:
             self.rejected[match.reason] = self.rejected.get(match.reason, 0) + 1
@@ -191,7 +193,7 @@ class ScanMatching(Odometry):
 
     def _add_to_map(self, points: np.ndarray) -> None:
         """Add a scan's robot-frame points at the current pose to the map."""
-        self.map.add(transform(points, self.pose))
+        self.map.add(transform(points, self.pose), self.pose)
         self._keyframe = self.pose
 
     def _calibrate(self, match, predicted: np.ndarray) -> None:

@@ -6,7 +6,10 @@ one pass over its points and the memory is bounded by the area seen, not by the 
 scans. A cell's line is the total-least-squares fit of the points of its 3 x 3 neighbourhood
 (whose moments each cell keeps too), refitted whenever a point lands in that neighbourhood; a cell whose fit is straight (RMS
 residual at most ``line_residual`` m, and at least three times as long as wide) has a line,
-the others (corners, clutter too sparse to fit, spots seen by one beam) have none.
+the others (corners, clutter too sparse to fit, spots seen by one beam) have none. A line's
+normal points to the side its points were seen from (each cell sums the unit vectors from its
+points back to the laser), so the two faces of a thin wall are two lines facing apart, and a
+point seen from one side never pairs with the face seen from the other (:meth:`GridMap.nearest`).
 
 Correspondences come from KD-trees (:class:`scipy.spatial.cKDTree`) of the cells' centres: one
 over the cells up to the last rebuild and one over the cells added since, rebuilt when they
@@ -43,6 +46,7 @@ class GridMap:
         self.origin: np.ndarray | None = None
         self.keys = np.empty(0, dtype=np.int64)
         self.moments = np.empty((0, MOMENTS))
+        self.views = np.empty((0, 2))  # sum of the unit vectors from each cell's points to the laser
         self.block = np.empty((0, MOMENTS))  # the moments of each cell's 3 x 3 neighbourhood
         self.normals = np.empty((0, 2))
         self.offsets = np.empty(0)
@@ -55,28 +59,33 @@ class GridMap:
     def __len__(self) -> int:
         return len(self.keys)
 
-    def add(self, points: np.ndarray) -> None:
-        """Gather world-frame points (n, 2) in m into their cells and refit the lines near them."""
+    def add(self, points: np.ndarray, origin) -> None:
+        """Gather world-frame points (n, 2) in m, seen from the laser at ``origin`` (x, y in m),
+        into their cells and refit the lines near them."""
         points = np.asarray(points, dtype=float).reshape(-1, 2)
         if not len(points):
             return
+        view = np.asarray(origin[:2], dtype=float) - points
+        view /= np.maximum(np.hypot(view[:, 0], view[:, 1]), 1e-9)[:, None]
         if self.origin is None:
             self.origin = np.floor(points[0] / self.cell) * self.cell
         local = points - self.origin
         ij = np.floor(local / self.cell).astype(np.int64) + _OFFSET
         inside = ((ij >= 0) & (ij < 2 * _OFFSET)).all(axis=1)  # beyond the grid's extent: not mapped
-        local, ij = local[inside], ij[inside]
+        local, ij, view = local[inside], ij[inside], view[inside]
         x, y = local[:, 0], local[:, 1]
-        terms = np.column_stack([np.ones_like(x), x, y, x * x, x * y, y * y])
+        terms = np.column_stack([np.ones_like(x), x, y, x * x, x * y, y * y, view])
         new, inverse = np.unique(ij[:, 0] * _SHIFT + ij[:, 1], return_inverse=True)
-        sums = np.zeros((len(new), MOMENTS))
+        sums = np.zeros((len(new), MOMENTS + 2))
         np.add.at(sums, inverse, terms)
+        sums, views = sums[:, :MOMENTS], sums[:, MOMENTS:]
         old = len(self.keys)
         cells = self._find(new)
         unseen = cells < 0
         if unseen.any():
             cells[unseen] = self._create(new[unseen])
         self.moments[cells] += sums
+        self.views[cells] += views
         near = self._find((new[None, :] + _NEIGHBOURS[:, None]).ravel()).reshape(len(_NEIGHBOURS), -1)
         for ring in near:  # the new points' sums into the blocks of the cells around them (each once)
             had = (ring >= 0) & (ring < old)
@@ -94,7 +103,7 @@ class GridMap:
         first, k = len(self.keys), len(keys)
         cells = first + np.arange(k)
         self.keys = np.concatenate([self.keys, keys])
-        for name, width in (("moments", MOMENTS), ("block", MOMENTS), ("normals", 2)):
+        for name, width in (("moments", MOMENTS), ("views", 2), ("block", MOMENTS), ("normals", 2)):
             setattr(self, name, np.concatenate([getattr(self, name), np.zeros((k, width))]))
         self.offsets = np.concatenate([self.offsets, np.zeros(k)])
         self.straight = np.concatenate([self.straight, np.zeros(k, dtype=bool)])
@@ -148,5 +157,6 @@ class GridMap:
         self.straight[cells] = ((block[:, 0] >= 4) & (residual <= self.line_residual ** 2)
                                 & (spread - residual >= ELONGATION * residual))
         normals = np.column_stack([-direction[:, 1], direction[:, 0]])
+        normals *= np.where(np.einsum("ij,ij->i", normals, self.views[cells]) < 0, -1.0, 1.0)[:, None]
         self.normals[cells] = normals
         self.offsets[cells] = np.einsum("ij,ij->i", normals, centre + self.origin)

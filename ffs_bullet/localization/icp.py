@@ -96,16 +96,21 @@ def register(points: np.ndarray, prior, prior_cov: np.ndarray, grid: GridMap, cf
 
 
 class _Pairs:
-    """The points (robot frame) that have a straight cell within ``reach`` (m) at ``pose``, each
-    with that cell's line n . p = c; a point's distance to its line at pose (x, y, yaw) is
-    ``cos(yaw) a + sin(yaw) b + n . (x, y) - c``, with ``a = n . p`` and ``b = n x p``."""
+    """The points (robot frame) that have a straight cell within ``reach`` (m) at ``pose`` whose
+    line faces the laser, each with that cell's line n . p = c; a point's distance to its line at
+    pose (x, y, yaw) is ``cos(yaw) a + sin(yaw) b + n . (x, y) - c``, with ``a = n . p`` and
+    ``b = n x p``. The line faces the laser when its normal (towards the side the map saw it
+    from) is against the beam, ``n . R(yaw) p < 0``: a point on the far face of a thin wall
+    does not pair with the near face."""
 
     def __init__(self, points: np.ndarray, pose, grid: GridMap, reach: float):
         idx = grid.nearest(transform(points, pose), reach)
         ok = idx >= 0
-        p, self.n, self.c = points[ok], grid.normals[idx[ok]], grid.offsets[idx[ok]]
-        self.a = self.n[:, 0] * p[:, 0] + self.n[:, 1] * p[:, 1]
-        self.b = self.n[:, 1] * p[:, 0] - self.n[:, 0] * p[:, 1]
+        p, n, c = points[ok], grid.normals[idx[ok]], grid.offsets[idx[ok]]
+        a = n[:, 0] * p[:, 0] + n[:, 1] * p[:, 1]
+        b = n[:, 1] * p[:, 0] - n[:, 0] * p[:, 1]
+        facing = math.cos(pose[2]) * a + math.sin(pose[2]) * b < 0
+        self.n, self.c, self.a, self.b = n[facing], c[facing], a[facing], b[facing]
 
     def step(self, pose, prior, info_prior, reach: float, huber: float):
         """One Gauss-Newton step of the distances within ``reach`` (m) and the prior; returns the

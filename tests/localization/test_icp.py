@@ -15,7 +15,7 @@ CFG = MatcherConfig()
 def room_map(faces=ROOM, poses=((1.5, 2.0, 0.0), (3.0, 3.0, 1.0), (5.0, 2.5, -2.0))):
     grid = GridMap(CFG.cell, CFG.line_residual)
     for k, pose in enumerate(poses):
-        grid.add(world_points(faces, pose, sigma=0.01, seed=k))
+        grid.add(world_points(faces, pose, sigma=0.01, seed=k), pose)
     return grid
 
 
@@ -37,7 +37,7 @@ def test_a_scan_is_registered_from_an_offset_prediction():
 def test_along_a_featureless_corridor_the_prediction_holds_and_across_it_the_scan_corrects():
     grid = GridMap(CFG.cell, CFG.line_residual)
     for k, x in enumerate((17.0, 20.0, 23.0)):
-        grid.add(world_points(CORRIDOR, (x, 1.0, 0.0), sigma=0.01, seed=k))
+        grid.add(world_points(CORRIDOR, (x, 1.0, 0.0), sigma=0.01, seed=k), (x, 1.0))
     true = (20.0, 1.0, 0.0)
     points = scan_points(CORRIDOR, true, sigma=0.01, seed=5)
     prior = (20.3, 1.05, 0.02)
@@ -79,3 +79,15 @@ def test_a_scan_with_too_few_points_on_the_map_is_rejected():
     grid = room_map()
     points = scan_points(ROOM, (2.5, 2.2, 0.4))[:20]
     assert register(points, (2.5, 2.2, 0.4), loose(), grid, CFG).reason == "few_points"
+
+
+def test_the_far_face_of_a_thin_wall_does_not_pull_the_match_onto_the_near_one():
+    box = np.array([[0, 0, 6, 0], [6, 0, 6, 4], [6, 4, 0, 4], [0, 4, 0, 0]], dtype=float)
+    outside = np.array([[-0.12, -0.12, 6.12, -0.12], [6.12, -0.12, 6.12, 4.12], [6.12, 4.12, -0.12, 4.12],
+                        [-0.12, 4.12, -0.12, -0.12]])  # the walls' outer faces, 0.12 m thick
+    grid = room_map(box, poses=((2.0, 2.0, 0.0), (4.0, 2.0, 1.0)))  # the room seen from inside
+    true = (7.5, 2.0, math.pi)  # outside, facing the wall's outer face 0.12 m behind the inner one
+    points = scan_points(outside, true, sigma=0.01)
+    match = register(points, true, loose(0.1, 0.05), grid, CFG)
+    assert match.matched == 0 and not match.accepted
+    assert math.dist(match.pose[:2], true[:2]) < 0.01  # not dragged 12 cm onto the inner face
