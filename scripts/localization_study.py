@@ -95,17 +95,19 @@ def flatten(row: dict, world: str, mode: str) -> dict:
 def markdown(rows: list[dict]) -> str:
     """Per world and localization: success, cost indicator (and its ratio to the true pose's on
     the same starts), pose and heading errors (median and worst trial's p95), rejected matches."""
-    lines = ["| world | localization | trials | success | median CI | median CI / truth's | pose error p95: "
-             "median, worst (cm) | heading error p95: median, worst (deg) | worst pose error (cm) | "
-             "rejected matches | match ms (median) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| world | localization | trials | success | median CI | median CI / truth's [90 % bootstrap] | "
+             "CI / truth's per start: median | pose error p95: median, worst (cm) | heading error p95: median, "
+             "worst (deg) | worst pose error (cm) | rejected matches | match ms (median) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for world in dict.fromkeys(r["world"] for r in rows):
         truth = {(r["source"], r["trial"]): r for r in rows if r["world"] == world and r["localization"] == "truth"}
         for mode in dict.fromkeys(r["localization"] for r in rows if r["world"] == world):
             mine = [r for r in rows if r["world"] == world and r["localization"] == mode]
             ci = [r["cost_indicator"] for r in mine if r["cost_indicator"] is not None]
-            ci_truth = [truth[(r["source"], r["trial"])]["cost_indicator"] for r in mine
-                        if (r["source"], r["trial"]) in truth]
-            ratio = statistics.median(ci) / statistics.median(ci_truth) if ci and ci_truth else math.nan
+            pairs = np.array([(r["cost_indicator"], truth[(r["source"], r["trial"])]["cost_indicator"]) for r in mine
+                              if (r["source"], r["trial"]) in truth and r["cost_indicator"] is not None], dtype=float)
+            ratio, low, high = ratio_of_medians(pairs)
+            per_start = float(np.median(pairs[:, 0] / pairs[:, 1])) if len(pairs) else math.nan
             p95 = [100 * r["pose_error_p95_m"] for r in mine if r["pose_error_p95_m"] is not None]
             h95 = [math.degrees(r["heading_error_p95_rad"]) for r in mine if r["heading_error_p95_rad"] is not None]
             worst = max((100 * r["pose_error_max_m"] for r in mine if r["pose_error_max_m"] is not None), default=0)
@@ -116,9 +118,20 @@ def markdown(rows: list[dict]) -> str:
             success = sum(r["success"] for r in mine)
             lines.append(
                 f"| {world} | {mode} | {len(mine)} | {success}/{len(mine)} ({100 * success / len(mine):.0f} %) | "
-                f"{statistics.median(ci):.2f} | {ratio:.2f} | {statistics.median(p95):.1f}, {max(p95):.1f} | "
+                f"{statistics.median(ci):.2f} | {ratio:.2f} [{low:.2f}, {high:.2f}] | {per_start:.2f} | "
+                f"{statistics.median(p95):.1f}, {max(p95):.1f} | "
                 f"{statistics.median(h95):.2f}, {max(h95):.2f} | {worst:.1f} | {rejected} | {ms_text} |")
     return "\n".join(lines) + f"\n\nffs-bullet {__version__}; CI: cost indicator; errors over every control tick.\n"
+
+
+def ratio_of_medians(pairs: np.ndarray, resamples: int = 2000) -> tuple[float, float, float]:
+    """The ratio of the medians of ``pairs`` (n, 2) (estimate / truth) and its 5 % and 95 %
+    bootstrap quantiles over resampled starts (a fixed generator: the same rows, the same figures)."""
+    if not len(pairs):
+        return math.nan, math.nan, math.nan
+    pick = np.random.default_rng(0).integers(0, len(pairs), (resamples, len(pairs)))
+    boot = np.median(pairs[pick, 0], axis=1) / np.median(pairs[pick, 1], axis=1)
+    return float(np.median(pairs[:, 0]) / np.median(pairs[:, 1])), *np.quantile(boot, [0.05, 0.95]).tolist()
 
 
 def figure(rows: list[dict], path: Path) -> None:
