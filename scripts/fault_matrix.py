@@ -2,9 +2,12 @@
 
 Each fault runs as its own resumable batch (paired starts, the same seed for every fault), so a
 killed run continues where it stopped. Writes ``fault_matrix.csv`` and ``fault_matrix.md`` into
-the output folder and prints the Markdown table.
+the output folder and prints the Markdown table. ``--localization`` runs every trial on that
+pose estimate (the pose faults then act at the wheel encoders), ``--controllers`` and
+``--only`` (faults whose label contains one of the comma-separated words) run a part.
 
-    python scripts/fault_matrix.py [--out out/fault_matrix] [--trials 2] [--sources A,B,C] [--controllers bayes]
+    python scripts/fault_matrix.py [--out out/fault_matrix] [--trials 2] [--sources A,B,C]
+        [--localization truth|odometry|scan-matching] [--controllers bayes] [--only pose,slip]
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from ffs_bullet.experiments.batch import Batch, run_batch
 from ffs_bullet.experiments.faults import FaultSpec
 from ffs_bullet.experiments.metrics import summarize
 from ffs_bullet.experiments.trial import TrialSettings
+from ffs_bullet.localization import DEFAULT_MODE, LocalizationConfig
 
 FAULTS = {
     "none": FaultSpec(),
@@ -40,14 +44,21 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=2, help="trials per source, controller and fault")
     parser.add_argument("--seed", type=int, default=8)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--localization", default=DEFAULT_MODE, help="the pose every trial drives on")
     parser.add_argument("--controllers", default=",".join(CONTROLLERS), help="controllers to run (default: all)")
+    parser.add_argument("--only", help="comma-separated words: run the faults whose label has one")
     args = parser.parse_args()
     controllers = tuple(args.controllers.split(","))
     out = Path(args.out)
+    localization = LocalizationConfig(mode=args.localization)
+    words = args.only.split(",") if args.only else [""]
     rows = []
     for label, spec in FAULTS.items():
+        if not any(w in label for w in words):
+            continue
         batch = Batch(world=args.world, controllers=controllers, sources=tuple(args.sources.split(",")),
-                      trials=args.trials, seed=args.seed, settings=TrialSettings(faults=spec))
+                      trials=args.trials, seed=args.seed,
+                      settings=TrialSettings(faults=spec, localization=localization))
         folder = out / label.replace(" ", "_").replace("%", "pc").replace("/", "_").replace(",", "")
         print(f"{label}: {folder}", flush=True)
         run = run_batch(batch, folder, workers=args.workers)

@@ -7,7 +7,7 @@ from dataclasses import replace
 
 from ..errors import InputError
 from ..experiments.files import output_dir
-from ..experiments.options import check_seed, settings_from_args
+from ..experiments.options import add_localization_option, check_seed, settings_from_args
 from ..experiments.tuning.scenarios import DEFAULT_SCENARIOS, load_scenarios
 from ..experiments.tuning.space import load_space, parse_grid
 from ..sim.scene import SimConfig
@@ -44,6 +44,7 @@ def add_arguments(p) -> None:
     p.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings (default: the model's own)")
     p.add_argument("--faults", metavar="FILE", help="YAML file of faults to inject in every trial (default: none)")
     p.add_argument("--fault", action="append", metavar="NAME=VALUE", help="set one fault (repeatable)")
+    add_localization_option(p)
 
 
 def run(args) -> int:

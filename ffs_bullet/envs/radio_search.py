@@ -32,7 +32,7 @@ import numpy as np
 from ..config import check_number, check_point, did_you_mean
 from ..controllers.base import Controller
 from ..errors import InputError
-from ..experiments.recording import TrajectoryLog
+from ..experiments.recording import TICK_FIELDS, TrajectoryLog
 from ..experiments.trial import TrialSession, TrialSettings, TrialSpec
 from ..observation import Decision
 from ..world import SUCCESS_RADIUS_M
@@ -222,7 +222,7 @@ class RadioSearchEnv(gym.Env):
 
         if self._view is None:
             self._view = TopView(self.session.plan, self.session.source)
-        ticks = np.array(self.log.ticks, dtype=float).reshape(-1, 8)
+        ticks = np.array(self.log.ticks, dtype=float).reshape(-1, len(TICK_FIELDS))
         start = np.array(self.session.start[:2])[None]
         xy = np.vstack([start, ticks[:, 1:3]])
         pose = tuple(ticks[-1, 1:4]) if len(ticks) else self.session.start

@@ -30,6 +30,8 @@ RECORDINGS_DIR = SOURCE_ROOT / "tests" / "recordings" if SOURCE_ROOT else None
 TOLERANCE = 1e-6
 DECISION_FIELDS = ("decision_x", "decision_y", "decision_heading", "decision_step")
 COMPARED = TICK_FIELDS + DECISION_FIELDS
+#: Fields of recordings made before the believed pose was logged; compared where recorded.
+LATER_FIELDS = ("est_x", "est_y", "est_yaw")
 
 
 def from_plain(cls, data):
@@ -108,7 +110,8 @@ def read_recording(path: str | Path) -> tuple[dict, dict]:
         raise InputError("file not found", source=str(path)) from None
     except (OSError, ValueError, EOFError) as exc:
         raise InputError(f"not a recording ({type(exc).__name__})", source=str(path)) from None
-    if not {"spec", "settings", "result"} <= set(meta) or any(f not in arrays for f in COMPARED):
+    missing = [f for f in COMPARED if f not in arrays and f not in LATER_FIELDS]
+    if not {"spec", "settings", "result"} <= set(meta) or missing:
         raise InputError("not a recording (no trial specification or trajectory in it)", source=str(path))
     return arrays, meta
 
@@ -117,7 +120,8 @@ def rerun(path: str | Path) -> tuple[dict, dict, dict, object]:
     """Run a recording's trial again: (recorded arrays, meta, replayed arrays, replayed result)."""
     expected, meta = read_recording(path)
     spec = from_plain(TrialSpec, meta["spec"])
-    settings = from_plain(TrialSettings, meta["settings"])
+    # A recording made before trials had a localization setting drove on the simulator's pose.
+    settings = from_plain(TrialSettings, {"localization": {"mode": "truth"}, **meta["settings"]})
     document = meta.get("world_document")
     plan = parse_world(document, f"{path} (world {spec.world})") if document is not None else load_world(spec.world)
     with tempfile.TemporaryDirectory() as tmp:
@@ -131,6 +135,8 @@ def first_divergence(expected: dict, actual: dict, tolerance: float = TOLERANCE)
     ``tolerance``, or that has another number of entries; None if none does."""
     found = []
     for order, name in enumerate(COMPARED):
+        if name in LATER_FIELDS and name not in expected:
+            continue
         a, b = expected[name], actual[name]
         times = expected["t"] if name in TICK_FIELDS else expected["decision_t"]
         n = min(len(a), len(b))

@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .layers import drawer_for  # noqa: E402
-from .plots import draw_trial, plan_limits, trial_title  # noqa: E402
+from .plots import draw_pose_error, draw_trial, localization_of, plan_limits, pose_errors, trial_title  # noqa: E402
 
 #: The figure fits in this many inches at :data:`DPI` (1600 x 950 pixels: one laptop screen).
 SCREEN_IN = (16.0, 9.5)
@@ -47,12 +47,16 @@ def grid_shape(panels: int, aspect: float, screen: tuple[float, float] = SCREEN_
 
 def plot_search(path: str | Path, plan, arrays: dict, meta: dict, snapshots: list[dict]) -> Path:
     """A PNG: the whole trajectory, and a panel per picked snapshot, in a grid of one screen with
-    the legend in a column on the right."""
+    the legend in a column on the right; with a believed pose that differs from the true one, its
+    path too and a last panel of its error. The snapshots' maps are the robot's own, drawn where it
+    believed it was."""
     picked = pick_snapshots([s for s in snapshots if drawer_for(s)])
     minx, miny, maxx, maxy = plan.bounds
     aspect = (maxy - miny + 1) / (maxx - minx + 1)
     screen = (SCREEN_IN[0] - LEGEND_IN, SCREEN_IN[1])
-    rows, cols, panel_w = grid_shape(1 + len(picked), aspect, screen)
+    errors = pose_errors(arrays) is not None
+    used = 1 + len(picked) + errors
+    rows, cols, panel_w = grid_shape(used, aspect, screen)
     size = (panel_w * cols + LEGEND_IN, rows * (panel_w * aspect + PANEL_MARGIN_IN) + TITLE_IN)
     fig, axes = plt.subplots(rows, cols, figsize=size, squeeze=False)
     axes = axes.ravel()
@@ -67,7 +71,9 @@ def plot_search(path: str | Path, plan, arrays: dict, meta: dict, snapshots: lis
     for ax in axes[:1 + len(picked)]:
         plan_limits(ax, plan)
         ax.tick_params(labelsize=7)
-    for ax in axes[1 + len(picked):]:
+    if errors:
+        draw_pose_error(axes[used - 1], arrays, localization_of(meta))
+    for ax in axes[used:]:
         ax.set_visible(False)
     layer_handles = drawers[0].legend() if drawers else []
     fig.suptitle(trial_title(plan, meta), fontsize=10)

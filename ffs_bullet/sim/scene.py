@@ -90,6 +90,7 @@ class Scene:
         self._base_pose = c.getBasePositionAndOrientation
         self._motor_array = c.setJointMotorControlArray
         self._link_state = c.getLinkState
+        self._joint_states = c.getJointStates
         # One stepSimulation call advances a control period in ``substeps`` physics steps: the same
         # steps as one call each (bit for bit), without a command round trip per physics step.
         c.setPhysicsEngineParameter(fixedTimeStep=1.0 / config.control_hz, numSubSteps=config.substeps,
@@ -176,6 +177,12 @@ class Scene:
         ox, oy = self._com_offset
         c, s = math.cos(yaw), math.sin(yaw)
         return pos[0] - (c * ox - s * oy), pos[1] - (s * ox + c * oy), yaw
+
+    def wheel_angles(self) -> tuple[float, float]:
+        """The (left, right) wheel joints' measured rotation (rad, accumulated since loading;
+        positive rolls forward), as of the last physics step."""
+        left, right = self._joint_states(self.robot_id, self.wheel_joints)
+        return left[0], right[0]
 
     def link_position(self, link: int) -> tuple[float, float, float]:
         """World position (m) of a link's frame, as of the last physics step."""
