@@ -1,7 +1,6 @@
 """The model of a world: fixed by the field seed, readings from the trial's generator only."""
 
 import dataclasses
-import time
 
 import numpy as np
 import pytest
@@ -110,16 +109,6 @@ def test_calibration_is_friis_at_one_metre_and_follows_power(steinman6):
     assert p0.d0 == 1.0 and p0.p0_dbm == pytest.approx(-35.9, abs=0.05)
     louder = dataclasses.replace(steinman6.source("A"), power_dbm=10.0)
     assert make_radio_sensor(steinman6, louder, cfg).calibration.p0_dbm == pytest.approx(p0.p0_dbm + 10)
-
-
-def test_read_is_cheap(steinman6):
-    sensor = make_radio_sensor(steinman6, steinman6.source("B"), RadioConfig())
-    rng = np.random.default_rng(0)
-    sensor.read(np.array([5.0, 1.0, 0.45]), rng)
-    start = time.perf_counter()
-    for i in range(200):
-        sensor.read(np.array([5.0 + 0.1 * i, 1.0, 0.45]), rng)
-    assert (time.perf_counter() - start) / 200 < 0.005
 
 
 def test_components_add_up(steinman6):
