@@ -24,7 +24,7 @@ def add_arguments(p) -> None:
     p.add_argument("--suite", metavar="NAME|YAML",
                    help=f"instead of --world and --source, every world and source of a suite: a shipped suite "
                         f"({', '.join(suite_names())}) or a suite YAML (format: docs/generated-worlds.md); "
-                        "generated worlds are written into OUT/worlds")
+                        "generated worlds are written into OUT/worlds (default: none, one world)")
     add_controller(p, several=True)
     add_source(p)
     p.add_argument("--trials", type=int, default=50, help="trials per source and controller")

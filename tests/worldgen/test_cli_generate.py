@@ -56,4 +56,4 @@ def test_out_that_is_a_file_is_refused_before_any_work(capsys, tmp_path):
     f = tmp_path / "taken"
     f.write_text("x")
     code, _, err = run_cli(capsys, "generate-world", "--kind", "hall", "--seed", "0", "--out", str(f))
-    assert code == 2 and "taken: --out: expected a folder" in err and f.read_text() == "x"
+    assert code == 2 and "taken: --out: is a file: expected a folder" in err and f.read_text() == "x"

@@ -55,13 +55,16 @@ class Batch:
         data["world"] = load_world(self.world).fingerprint
         return data
 
+    def note(self) -> dict:
+        """What ``batch.json`` notes for people beside the identity: the world as last given."""
+        return {"world": self.world}
 
-def slot(trial) -> tuple:
-    """Where a trial (a :class:`TrialSpec` or a row of ``trials.jsonl``) sits in a batch folder,
-    which holds one world and one seed: (source, controller, trial)."""
-    if isinstance(trial, dict):
-        return trial["source"], trial["controller"], trial["trial"]
-    return trial.source, trial.controller, trial.trial
+
+def slot(row: dict) -> tuple:
+    """Where a row of ``trials.jsonl`` sits in a batch folder, which holds one seed: (world,
+    source, controller, trial), the world by its floor plan's name (a suite's worlds have
+    different names; the same plan given by another path is the same world)."""
+    return row["world"], row["source"], row["controller"], row["trial"]
 
 
 @dataclass

@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 from ...errors import InputError
+from ...world import load_world
 from .local import LocalPool
 from .lock import folder_lock
 from .plan import Batch, BatchRun, slot
@@ -33,18 +34,27 @@ def run_batch(batch: Batch, out: str | Path, *, workers: int = 1, backend: str =
         claim(batch, out / "batch.json")
         store = TrialStore(out / "trials.jsonl")
         done = {slot(row): row for row in reversed(store.rows.values())}  # the first row of a slot wins
-        todo = [spec for spec in plan if slot(spec) not in done]
+        names = {world: load_world(world).name for world in {spec.world for spec in plan}}
+        slots = {spec.key: (names[spec.world], spec.source, spec.controller, spec.trial) for spec in plan}
+        todo = [spec for spec in plan if slots[spec.key] not in done]
         start = time.perf_counter()
         bar = _progress(len(plan), len(plan) - len(todo), progress and bool(todo))
+
+        def record(row: dict) -> None:
+            where = slots[row["key"]]
+            row["world"] = where[0]  # an error row names the world as it was given
+            done.setdefault(where, store.append(row))
+            bar.update()
+
         try:
             if todo:
                 with BACKENDS[backend](min(workers, len(todo)), batch.settings, runner) as pool:
-                    schedule(todo, pool, lambda row: (done.setdefault(slot(row), store.append(row)), bar.update()))
+                    schedule(todo, pool, record)
         finally:
             bar.close()
             store.close()
         elapsed = time.perf_counter() - start
-    return BatchRun(rows=[done[slot(spec)] for spec in plan], computed=len(todo),
+    return BatchRun(rows=[done[slots[spec.key]] for spec in plan], computed=len(todo),
                     skipped=len(plan) - len(todo), elapsed_s=elapsed)
 
 

@@ -83,7 +83,7 @@ def claim(batch: Batch, path: Path) -> None:
             raise InputError(f"this folder holds a batch with other arguments ({'; '.join(diffs)[:300]}); rerun "
                              "with the same arguments to resume it (more --trials extend it), or choose another "
                              "--out", source=str(path))
-    atomic_write(path, json.dumps({"batch": mine, "world": batch.world, "trials": trials}, indent=2,
+    atomic_write(path, json.dumps({"batch": mine, **batch.note(), "trials": trials}, indent=2,
                                   sort_keys=True) + "\n")
 
 

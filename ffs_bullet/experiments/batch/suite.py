@@ -45,6 +45,11 @@ class SuiteBatch:
         """Plain data of everything that determines the results (what ``batch.json`` holds); the
         suite file's own path is left out, its worlds' names, files, sources and digests are in."""
         data = json.loads(json.dumps(describe(self), default=str))
+        data.pop("trials")
         data["suite"].pop("path", None)
         data["suite"].pop("description", None)
         return data
+
+    def note(self) -> dict:
+        """What ``batch.json`` notes for people beside the identity: the suite's name and file."""
+        return {"suite": self.suite.name, "suite_file": str(self.suite.path) if self.suite.path else None}
