@@ -1,8 +1,9 @@
 """The worlds and sources an environment's episodes are drawn from.
 
-A :class:`TaskPool` holds a list of worlds (names or YAML paths, or the worlds a suite file
-lists) and, optionally, the names of the sources to search for; without names every source of
-each world is a task. An episode's world and source are drawn from the pool by its seed and
+A :class:`TaskPool` holds a list of worlds (names or YAML paths, or the worlds of a suite: a
+shipped suite's name such as ``generated``, or a suite file, with the sources it names for each
+world) and, optionally, the names of the sources to search for; without names every source of
+each world (of the suite's sources) is a task. An episode's world and source are drawn from the pool by its seed and
 trial alone (a generator of its own, ``SeedSequence([seed, trial, TASK_TAG])``, apart from the
 trial's streams), so the same seed gives the same task, and a pool of one world and one source
 leaves the trial exactly as ``ffs-bullet run`` runs it.
@@ -10,33 +11,29 @@ leaves the trial exactly as ``ffs-bullet run`` runs it.
 
 from __future__ import annotations
 
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from ..config import Reader, load_yaml
 from ..errors import InputError
 from ..world import FloorPlan, load_world
+from ..worldgen.suite import Suite, load_suite, resolve_suite
 
 #: Entropy word that sets the task draw's generator apart from the trial's own streams.
 TASK_TAG = 0x7A5C
 
 
-def suite_worlds(path: str | Path) -> list[str]:
-    """The worlds (YAML paths) a suite file lists: a mapping whose ``worlds`` key lists world
-    names or paths, paths relative to the suite file. The one place that reads suite files, so a
-    richer suite format needs only this function changed."""
-    path = Path(path)
-    doc = Reader(load_yaml(path), str(path))
-    doc.reject_unknown(["name", "description", "worlds"])
-    out = []
-    for i, entry in enumerate(doc.sequence("worlds", min_len=1)):
-        if not isinstance(entry, str) or not entry.strip():
-            doc.fail(f"expected a world name or path, got {entry!r}", f"worlds[{i}]")
-        relative = path.parent / entry
-        out.append(str(relative) if relative.suffix in (".yaml", ".yml") and relative.exists() else entry)
-    return out
+def read_suite(suite: str | Path, worlds_dir: str | Path) -> Suite:
+    """The suite ``suite`` (a shipped suite's name or a suite file), its generated worlds written
+    into ``worlds_dir``; errors keyed by the environment's ``suite`` keyword."""
+    try:
+        return load_suite(resolve_suite(suite), worlds_dir)
+    except InputError as exc:
+        if exc.key == "--suite":
+            raise InputError(exc.message, key="suite") from None
+        raise
 
 
 def _names(value, field: str) -> list[str]:
@@ -67,7 +64,14 @@ class TaskPool:
     def __init__(self, world=None, source=None, suite: str | Path | None = None):
         if suite is not None and world is not None:
             raise InputError("give world or suite, not both", key="suite")
-        worlds = suite_worlds(suite) if suite is not None else _names("steinman6" if world is None else world, "world")
+        self.suite_sources: dict[str, tuple[str, ...]] = {}
+        if suite is not None:
+            self._generated = tempfile.TemporaryDirectory(prefix="ffs_bullet_suite_")  # lives as long as the pool
+            entries = read_suite(suite, self._generated.name).worlds
+            worlds = [w.world for w in entries]
+            self.suite_sources = {w.world: w.sources for w in entries}
+        else:
+            worlds = _names("steinman6" if world is None else world, "world")
         self.worlds = worlds
         self.plans = {w: load_plan(w, "suite" if suite is not None else "world") for w in worlds}
         self.sources = None if source is None else _names(source, "source")
@@ -90,7 +94,8 @@ class TaskPool:
             world = self.worlds[int(rng.integers(len(self.worlds)))]
         plan = self.plan(world)
         if source is None:
-            names = [s for s in plan.source_names if self.sources is None or s in self.sources]
+            allowed = self.suite_sources.get(world, plan.source_names)
+            names = [s for s in plan.source_names if s in allowed and (self.sources is None or s in self.sources)]
             if not names:
                 raise InputError(f"world '{plan.name}' has none of the sources {', '.join(self.sources)}",
                                  key="options['world']")

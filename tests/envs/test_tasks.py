@@ -1,11 +1,13 @@
 """Worlds and sources drawn for episodes: deterministic per seed, a list or a suite."""
 
+from pathlib import Path
+
 import pytest
 
 pytest.importorskip("gymnasium")
 
 from ffs_bullet.envs import RadioSearchEnv  # noqa: E402
-from ffs_bullet.envs.tasks import TaskPool, suite_worlds  # noqa: E402
+from ffs_bullet.envs.tasks import TaskPool  # noqa: E402
 from ffs_bullet.errors import InputError  # noqa: E402
 from ffs_bullet.world import WORLDS_DIR  # noqa: E402
 
@@ -37,7 +39,7 @@ def test_a_suite_file_lists_worlds_by_name_or_by_path_relative_to_it(tmp_path):
                                                                                            "name: room"))
     suite = tmp_path / "suite.yaml"
     suite.write_text("name: mine\nworlds: [room.yaml, office]\n")
-    assert suite_worlds(suite) == [str(tmp_path / "room.yaml"), "office"]
+    assert TaskPool(suite=suite).worlds == [str(tmp_path / "room.yaml"), "office"]
     env = RadioSearchEnv(suite=suite, source="A")
     names = {env.reset(seed=seed)[1]["world"] for seed in range(12)}
     assert names == {"room", "office"}
@@ -45,10 +47,10 @@ def test_a_suite_file_lists_worlds_by_name_or_by_path_relative_to_it(tmp_path):
 
 
 @pytest.mark.parametrize("text, message", [
-    ("worlds: []\n", r"suite.yaml: worlds: expected at least 1 entry"),
-    ("wolds: [office]\n", r"suite.yaml: wolds: unknown key \(did you mean 'worlds'\?\)"),
-    ("worlds: [nowhere]\n", r"suite: unknown world 'nowhere'"),
-    ("worlds: [3]\n", r"suite.yaml: worlds\[0\]: expected a world name or path, got 3"),
+    ("name: s\nworlds: []\n", r"suite.yaml: worlds: expected at least 1"),
+    ("name: s\nwolds: [office]\n", r"suite.yaml: wolds: unknown key \(did you mean 'worlds'\?\)"),
+    ("name: s\nworlds: [nowhere]\n", r"suite.yaml: worlds\[0\]\.world: unknown world 'nowhere'"),
+    ("name: s\nworlds: [3]\n", r"suite.yaml: worlds\[0\]"),
 ])
 def test_bad_suites_are_refused_naming_the_file_and_key(tmp_path, text, message):
     suite = tmp_path / "suite.yaml"
@@ -60,3 +62,19 @@ def test_bad_suites_are_refused_naming_the_file_and_key(tmp_path, text, message)
 def test_world_and_suite_together_are_refused():
     with pytest.raises(InputError, match="suite: give world or suite, not both"):
         TaskPool("office", suite="x.yaml")
+
+
+def test_a_shipped_suite_by_name_gives_its_worlds_and_only_their_named_sources(tmp_path):
+    paper = TaskPool(suite="paper")
+    assert paper.worlds == ["steinman6"]
+    assert {paper.draw(seed, 0)[1] for seed in range(30)} == {"A", "B", "C"}
+    suite = tmp_path / "suite.yaml"
+    suite.write_text("name: mine\nworlds:\n  - {world: steinman6, sources: [B]}\n"
+                     "  - {generate: {kind: hall, seed: 2}}\n")
+    pool = TaskPool(suite=suite)
+    draws = {pool.draw(seed, 0) for seed in range(40)}
+    assert {s for w, s in draws if w == "steinman6"} == {"B"}  # the suite names B alone there
+    hall = next(w for w in pool.worlds if w != "steinman6")
+    assert Path(hall).is_file() and {s for w, s in draws if w == hall} == set(pool.plan(hall).source_names)
+    with pytest.raises(InputError, match=r"suite: unknown suite 'nosuch'"):
+        TaskPool(suite="nosuch")
