@@ -146,6 +146,7 @@ class ScanMatching(Odometry):
         self._keyframe = self.pose  # the pose of the last scan added to the map
         self.rejected: dict[str, int] = {}
         self.accepted = 0
+        self.unmapped = 0  # scans rejected before a first match that joined the map (:meth:`_unmapped`)
         self.match_seconds: list[float] = []  # CPU time of each registration (s)
         self.correct_seconds: list[float] = []  # and of each whole correction, the map's update included
 
@@ -183,14 +184,32 @@ class ScanMatching(Odometry):
             self.pose = self._fix = match.pose
             self.covariance = match.covariance + _FLOOR
             self._travel_at_fix = self.travel
-            last = self._keyframe
-            if (math.dist(self.pose[:2], last[:2]) >= self.cfg.keyframe_distance
-                    or abs(wrap_angle(self.pose[2] - last[2])) >= self.cfg.keyframe_angle):
-                self._add_to_map(points)
+            self._add_keyframe(points)
         else:
             self.rejected[match.reason] = self.rejected.get(match.reason, 0) + 1
+            if not self.accepted and self._unmapped(points):
+                self.unmapped += 1
+                self._add_keyframe(points)
         self.correct_seconds.append(time.thread_time() - t0)
         return replace(scan, origin=self.pose)
+
+    def _unmapped(self, points: np.ndarray) -> bool:
+        """Whether the map has no lines where the scan's robot-frame ``points`` fall at the
+        current pose: fewer than ``min_matched`` of them (or less than ``min_overlap``) have a
+        straight cell within ``max_distance``. Until a first match is accepted, such a scan joins
+        the map at the prediction: where the walls are so far that one scan's returns are too
+        sparse to make lines (across a large hall) the map would otherwise never grow."""
+        cfg = self.cfg
+        near = int((self.map.nearest(transform(points, self.pose), cfg.max_distance) >= 0).sum())
+        return near < cfg.min_matched or near < cfg.min_overlap * len(points)
+
+    def _add_keyframe(self, points: np.ndarray) -> None:
+        """Add the scan to the map if the robot has moved ``keyframe_distance`` or turned
+        ``keyframe_angle`` since the last scan that joined it."""
+        last = self._keyframe
+        if (math.dist(self.pose[:2], last[:2]) >= self.cfg.keyframe_distance
+                or abs(wrap_angle(self.pose[2] - last[2])) >= self.cfg.keyframe_angle):
+            self._add_to_map(points)
 
     def _add_to_map(self, points: np.ndarray) -> None:
         """Add a scan's robot-frame points at the current pose to the map."""
@@ -215,7 +234,8 @@ class ScanMatching(Odometry):
     def summary(self) -> dict:
         ms = 1000.0 * np.array(self.match_seconds)
         return {**super().summary(), "calibration": self.calibration.summary(), "matches": len(ms),
-                "accepted": self.accepted, "rejected": dict(self.rejected), "map_cells": len(self.map),
+                "accepted": self.accepted, "rejected": dict(self.rejected), "unmapped": self.unmapped,
+                "map_cells": len(self.map),
                 "match_ms_p50": float(np.median(ms)) if len(ms) else math.nan,
                 "match_ms_max": float(ms.max()) if len(ms) else math.nan}
 

@@ -100,7 +100,7 @@ def test_a_scan_matching_trial_stays_within_centimetres_and_repeats_bit_for_bit(
 
 def test_truth_is_the_simulators_pose():
     result, arrays = logged(TrialSpec(world="corridor", source="B", controller="oracle", seed=2, start=(4.0, 1.0)),
-                            TrialSettings())
+                            TrialSettings(localization=LocalizationConfig(mode="truth")))
     assert result.localization == "truth" and result.pose_error_m == {"p50": 0.0, "p95": 0.0, "max": 0.0}
     assert np.array_equal(arrays["est_x"], arrays["x"]) and np.array_equal(arrays["est_yaw"], arrays["yaw"])
 
@@ -184,3 +184,24 @@ def test_the_odometry_is_calibrated_from_the_matches_only_when_asked(calibrate):
         est.tick()
     updates = est.calibration.updates
     assert (updates["heading"] > 0) == calibrate and (est.calibration.heading.any()) == calibrate
+
+
+def test_scans_too_sparse_for_lines_seed_the_map_until_a_first_match():
+    from ffs_bullet.mapping import synthetic_scan
+
+    # A 16 m x 12 m hall seen from its middle: 360 beams hit the walls 10-14 cm apart, too
+    # sparse for one scan's 5 cm cells to make lines, so no match is possible against the first.
+    hall = np.array([[-8, -6, 8, -6], [8, -6, 8, 6], [8, 6, -8, 6], [-8, 6, -8, -6]], dtype=float)
+    wheels, start = Wheels(), (0.0, 0.0, 0.3)
+    est = make_estimator(LocalizationConfig(mode="scan-matching"), wheels, start, np.random.default_rng(1))
+    true = start
+    for step in range(12):
+        if step:
+            wheels.roll(0.06)
+            est.tick()
+            true = (true[0] + 0.06 * math.cos(0.3), true[1] + 0.06 * math.sin(0.3), 0.3)
+        est.correct(synthetic_scan(hall, true, sigma=0.01, rng=np.random.default_rng(step)))
+        if step == 1:  # the second scan found no lines: it joined the map at the prediction
+            assert est.accepted == 0 and est.unmapped == 1 and est.rejected == {"few_points": 1}
+    assert est.accepted >= 5 and sum(est.rejected.values()) == est.unmapped
+    assert math.dist(est.pose[:2], true[:2]) < 0.03
