@@ -22,6 +22,9 @@ def truncated_variance(sigma: float, bound: float = math.pi) -> float:
 
 
 def without_timing(row: dict) -> dict:
-    """A batch row without what depends on the machine's speed (wall time, decision timings)."""
+    """A batch row without what depends on the machine's speed (wall time, decision timings,
+    the scan matcher's CPU time per match)."""
     info = {k: v for k, v in row.get("info", {}).items() if not k.startswith("decision_ms")}
+    if "estimator" in info:
+        info["estimator"] = {k: v for k, v in info["estimator"].items() if not k.startswith("match_ms")}
     return {**{k: v for k, v in row.items() if k != "wall_time_s"}, "info": info}

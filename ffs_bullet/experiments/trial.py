@@ -90,7 +90,8 @@ class Budget:
 
 @dataclass(frozen=True)
 class TrialSettings:
-    """How trials run: physics, laser, motion, radio and budgets (each validated on creation)."""
+    """How trials run: physics, laser, motion, radio, budgets and where the believed pose comes
+    from (``localization``, scan matching by default; each validated on creation)."""
 
     sim: SimConfig = SimConfig()
     lidar: LidarConfig = LidarConfig()

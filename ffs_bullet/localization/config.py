@@ -13,8 +13,9 @@ from ..errors import InputError
 
 #: Where the pose a trial's controllers and motion layer use comes from.
 MODES = ("truth", "odometry", "scan-matching")
-#: The default of every trial (one setting: flip it here).
-DEFAULT_MODE = "truth"
+#: The default of every trial: the robot localises itself, as the paper's did (docs/localization.md
+#: measures it against the simulator's pose; ``truth`` stays selectable everywhere).
+DEFAULT_MODE = "scan-matching"
 
 
 def _check(obj, limits: dict, prefix: str) -> None:

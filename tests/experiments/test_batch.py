@@ -16,6 +16,7 @@ from ffs_bullet.experiments.metrics import figures
 from ffs_bullet.experiments.study import write_study
 from ffs_bullet.experiments.trial import Budget, TrialSettings
 from ffs_bullet.sim.scene import SimConfig
+from helpers import without_timing
 
 #: Quick trials: 60 Hz physics, and the budget stops a search after 1.3 x its initial distance
 #: (the oracle still succeeds where its path is no longer than that).
@@ -29,12 +30,6 @@ def reduced(trials=2, controllers=CONTROLLERS, seed=3, world="steinman6", source
 
 def lines(folder):
     return (Path(folder) / "trials.jsonl").read_text().splitlines()
-
-
-def without_timing(row):
-    """A row without what depends on the machine's speed (wall time, decision timings)."""
-    info = {k: v for k, v in row.get("info", {}).items() if not k.startswith("decision_ms")}
-    return {**{k: v for k, v in row.items() if k != "wall_time_s"}, "info": info}
 
 
 @pytest.fixture(scope="module")
