@@ -68,8 +68,8 @@ class RadioSearchEnv(gym.Env):
     list (default: every source of each world); ``suite``: a shipped suite's name (``generated``)
     or a suite file instead of ``world``.
     ``settings``: the trials' :class:`TrialSettings` (default: a trial's defaults, scan-matching
-    localization among them: the agent sees the pose the robot believes). ``max_step_length`` (m, default twice the
-    trials' step length) bounds the action's step. ``ffs_layers`` / ``occupancy`` add map
+    localization among them: the agent sees the pose the robot believes). ``max_step_length``
+    (m, default twice the trials' step length) bounds the action's step. ``ffs_layers`` / ``occupancy`` add map
     images of ``map_pixels`` pixels a side at ``map_resolution`` m per pixel.
     """
 

@@ -127,7 +127,9 @@ class ScanMatching(Odometry):
     The prediction's covariance is the last accepted match's plus the odometry's error over the
     wheel travel since (``odometry_sigma``, ``odometry_yaw_sigma``) and a floor
     (``PREDICTION_FLOOR_XY``, ``PREDICTION_FLOOR_YAW``: the physics slips a little even where the
-    wheels barely turn, as when the robot stops turning). A rejected match keeps the prediction."""
+    wheels barely turn, as when the robot stops turning). A rejected match keeps the prediction;
+    before a first match is accepted, a scan the map has no lines for joins it at the prediction
+    (:meth:`_unmapped`)."""
 
     mode = "scan-matching"
 
