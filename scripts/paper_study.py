@@ -7,7 +7,8 @@ floor: the trials' simulated seconds over the physics-only real-time factor (the
 of a few FFS trials replayed open loop, measured just then) over the workers, the time the study
 would take if everything but the physics were free.
 
-    python scripts/paper_study.py [--out out/paper_study] [--workers 2] [--seed 2013]
+    python scripts/paper_study.py [--out out/paper_study] [--workers 2] [--seed 2013] [--trials 50]
+        [--localization truth|odometry|scan-matching]
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.batch import Batch, run_batch
 from ffs_bullet.experiments.bench import closed_loop_vs_physics
 from ffs_bullet.experiments.study import write_study
+from ffs_bullet.experiments.trial import TrialSettings
+from ffs_bullet.localization import DEFAULT_MODE, MODES, LocalizationConfig
 
 CONTROLLERS = ("ffs", "ffs-paper", "gacrw", "tgs", "chemotaxis", "oracle")
 SOURCES = ("A", "B", "C")
@@ -32,9 +35,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=2013, help="seed of the study (default 2013)")
     parser.add_argument("--trials", type=int, default=50, help="trials per source and controller (default 50)")
     parser.add_argument("--backend", choices=("local", "ray"), default="local", help="default local")
+    parser.add_argument("--localization", choices=MODES, default=DEFAULT_MODE,
+                        help=f"the pose the robot drives on (default {DEFAULT_MODE})")
     args = parser.parse_args(argv)
     try:
-        batch = Batch(world="steinman6", controllers=CONTROLLERS, sources=SOURCES, trials=args.trials, seed=args.seed)
+        settings = TrialSettings(localization=LocalizationConfig(mode=args.localization))
+        batch = Batch(world="steinman6", controllers=CONTROLLERS, sources=SOURCES, trials=args.trials, seed=args.seed,
+                      settings=settings)
         run = run_batch(batch, args.out, workers=args.workers, backend=args.backend)
         summary = write_study(args.out, batch, run)
     except InputError as exc:

@@ -4,7 +4,9 @@ For each kind, generates the worlds of seeds FIRST .. FIRST+COUNT-1 (a suite wri
 OUT/suite.yaml, the worlds into OUT/worlds) and runs the oracle, in the full trial loop, from
 STARTS sampled starts (trials 0 .. STARTS-1 of seed 0) to every source, as one batch in OUT
 (resumable: rerun the same command after a kill). A (world, start) pair counts when the oracle
-reaches every source from it; the target is COUNT x STARTS of COUNT x STARTS per kind.
+reaches every source from it; the target is COUNT x STARTS of COUNT x STARTS per kind. The oracle
+drives on the true pose unless ``--localization`` says otherwise: the question is whether the
+plans are sound, not how well a robot localises in them.
 
     python scripts/worldgen_oracle.py --count 100 --starts 3 --workers 2 --out out/worldgen_oracle
 """
@@ -17,6 +19,8 @@ import time
 from pathlib import Path
 
 from ffs_bullet.experiments.batch import SuiteBatch, run_batch
+from ffs_bullet.experiments.trial import TrialSettings
+from ffs_bullet.localization import MODES, LocalizationConfig
 from ffs_bullet.worldgen import KINDS
 from ffs_bullet.worldgen.suite import load_suite
 
@@ -29,6 +33,7 @@ def main(argv=None) -> int:
     ap.add_argument("--starts", type=int, default=3)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", default="out/worldgen_oracle")
+    ap.add_argument("--localization", choices=MODES, default="truth", help="the pose the oracle drives on")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -40,8 +45,9 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     suite = load_suite(out / "suite.yaml", out / "worlds")
     print(f"generated and loaded {len(suite.worlds)} worlds in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
-    run = run_batch(SuiteBatch(suite=suite, controllers=("oracle",), trials=args.starts, seed=0), out,
-                    workers=args.workers)
+    settings = TrialSettings(localization=LocalizationConfig(mode=args.localization))
+    run = run_batch(SuiteBatch(suite=suite, controllers=("oracle",), trials=args.starts, seed=0, settings=settings),
+                    out, workers=args.workers)
     rows = {(r["world"], r["source"], r["trial"]): r for r in run.rows}
     status = 0
     for kind in kinds:
