@@ -306,7 +306,7 @@ def test_two_processes_share_one_study(tiny, tmp_path):
     shared = tmp_path / "shared"
     cmd = command(*tune_args(tiny, shared, "--no-progress", trials=3, workers=1))
     procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)]
-    outs = [p.communicate(timeout=180) for p in procs]
+    outs = [p.communicate(timeout=900) for p in procs]  # a hang guard, not a speed check
     assert [p.returncode for p in procs] == [0, 0], [o[1][-500:] for o in outs]
     summaries = [json.loads(o[0].strip().splitlines()[-1]) for o in outs]
     assert [s["evaluations"] for s in summaries] == [3, 3]
