@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from ffs_bullet.controllers import Calibration, TaskInfo, controller_names, make_controller
+from ffs_bullet.controllers import TaskInfo, controller_names, make_controller
 from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.trial import TrialSpec, run_trial
 from ffs_bullet.mapping import segment_crossings, synthetic_scan
-from ffs_bullet.observation import Observation
+from ffs_bullet.observation import Calibration, Observation
 
 # An L-shaped corridor 2 m wide: legs x in [0, 10] x y in [0, 2] and x in [8, 10] x y in [2, 8].
 FACES = np.array([[0, 0, 10, 0], [10, 0, 10, 8], [10, 8, 8, 8], [8, 8, 8, 2], [8, 2, 0, 2], [0, 2, 0, 0]], float)

@@ -88,3 +88,22 @@ def test_unknown_lengths_follow_the_unseen_part_of_each_path():
     assert got == pytest.approx(want, abs=0.25)
     along = unknown_along(w, seen, np.repeat(p[None], 4, axis=0), targets, 0.2)
     assert along == pytest.approx(want, abs=0.25)
+
+
+def test_frontier_distance_goes_around_walls():
+    from ffs_bullet.controllers.bayes.belief import frontier_distance
+    # 7 x 5 cells of 1 m; a wall (impassable column i = 3) from j = 0 to j = 3; the frontier is cell (0, 0)
+    w = Window(1.0, 0, 0, 7, 5)
+    passable = np.ones(w.count, dtype=bool)
+    wall = w.flat(np.full(4, 3), np.arange(4))
+    passable[wall] = False
+    frontier = np.zeros(w.count, dtype=bool)
+    frontier[w.flat(0, 0)] = True
+    d = frontier_distance(w, frontier, passable, reach=100.0)
+    # 4-connected steps: (0, 0) -> (2, 0) is 2; around the wall's end at j = 4 to (4, 0): 4 up, 4 across, 4 down
+    assert d[w.flat(2, 0)] == 2.0
+    assert d[w.flat(4, 0)] == 12.0
+    assert d[w.flat(3, 4)] == 7.0
+    assert d[w.flat(3, 0)] == 3.0  # a wall cell is reached one step after its free neighbour
+    near = frontier_distance(w, frontier, passable, reach=5.0)
+    assert np.isinf(near[w.flat(4, 0)]) and near[w.flat(2, 3)] == 5.0

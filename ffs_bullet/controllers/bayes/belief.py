@@ -1,10 +1,15 @@
 """The belief over the source's cell: prior from the robot's own map, evidence from its readings.
 
 The prior is uniform over where the source could be as far as the robot knows: the cells the
-laser saw free, and with a lower density ``unknown_prior`` the cells it has not seen but could
-reach without crossing a mapped line, within ``margin`` of the seen cells or ``frontier_reach``
-of a frontier (space beyond the frontiers keeps its mass until the map closes it off; a
-corridor that runs on beyond the laser's range may hold the source far down it). Cells within
+laser saw free, and with a lower density the cells it has not seen but could reach without
+crossing a mapped line: ``unknown_prior`` within ``margin`` of the seen cells, and beyond a
+frontier ``unknown_prior`` exp(-d / ``frontier_decay``) up to d = ``frontier_reach``, d the
+distance from the nearest frontier cell through cells no mapped line runs through (4-connected
+steps, so a little longer than the straight line). Space beyond the frontiers keeps its mass
+until the map closes it off (a corridor that runs on beyond the laser's range may hold the
+source far down it), but the farther from where the robot could enter it, the less: to hold
+the source, a place deep in unknown space needs all the unseen space on the way to be free as
+well, and unknown space behind a long mapped wall is reached only around the wall's end. Cells within
 ``visited_radius`` of a place the robot has been are excluded (the trial would have ended
 there). The posterior over (hypothesis, cell) is prior times evidence; the belief over cells
 marginalises the hypotheses.
@@ -69,17 +74,38 @@ class Discs:
 
 
 def log_prior(window: Window, layers: MapLayers, visited: np.ndarray, margin: float, frontier_reach: float,
-              unknown_prior: float) -> np.ndarray:
+              unknown_prior: float, frontier_decay: float = math.inf) -> np.ndarray:
     """Log prior density (flat; -inf where the source cannot be) of the module docstring. A cell
     a mapped line runs through holds free space on one side of the line: it counts like unseen
-    space when it borders a reachable cell."""
+    space when it borders a reachable cell (and is reached from a frontier like its neighbours)."""
     known = layers.known & layers.reachable
-    near = _within(window, known, margin) | _within(window, layers.frontier, frontier_reach)
     beside = layers.blocked & ndimage.binary_dilation(layers.reachable.reshape(window.shape), structure=_FOUR).ravel()
+    unseen = (layers.reachable & ~layers.known) | beside
+    depth = frontier_distance(window, layers.frontier, layers.reachable, frontier_reach)
     out = np.full(window.count, -np.inf)
-    out[((layers.reachable & ~layers.known) | beside) & near] = math.log(unknown_prior)
+    beyond = unseen & np.isfinite(depth)
+    out[beyond] = math.log(unknown_prior) - depth[beyond] / frontier_decay
+    out[unseen & _within(window, known, margin)] = math.log(unknown_prior)
     out[known] = 0.0
     out[visited] = -np.inf
+    return out
+
+
+def frontier_distance(window: Window, frontier: np.ndarray, passable: np.ndarray, reach: float) -> np.ndarray:
+    """Distance (m; inf beyond ``reach``) of every cell from the nearest ``frontier`` cell in
+    4-connected steps through ``passable`` cells (flat masks); a blocked cell next to a reached
+    one is reached one step later (it holds free space on that side)."""
+    out = np.full(window.count, np.inf)
+    grid = frontier.reshape(window.shape)
+    mask = passable.reshape(window.shape)
+    out[frontier] = 0.0
+    for step in range(1, int(reach / window.size) + 1):
+        grown = ndimage.binary_dilation(grid, structure=_FOUR)
+        fresh = grown & ~grid
+        if not fresh.any():
+            break
+        out[fresh.ravel() & ~np.isfinite(out)] = step * window.size
+        grid = grown & mask
     return out
 
 

@@ -15,8 +15,8 @@ Each decision, at the robot's position:
 5. one step of ``step_length`` along the planned path, pulled straight where the map shows no
    wall, through the motion layer like every controller.
 
-Named ends and remedies: a target the robot does not get 0.2 m closer to in ``patience``
-decisions is given up (``forget_after`` decisions); looping between a few spots gives up the
+Named ends and remedies: a target the robot does not get 0.2 m closer to (along its planned
+path) in ``patience`` decisions is given up (``forget_after`` decisions); looping between a few spots gives up the
 target, and ``max_loops`` such loops end the trial (``looping``); a belief with no cell left
 (every place excluded) forgets the visited places once and otherwise ends the trial
 (``belief_empty``); with no passable cell near the robot it steps straight toward the belief's
@@ -73,6 +73,8 @@ class BayesParams:
     cell_size: float = param(0.4, 0.1, 0.6, tunable=False, help="side (m) of the belief's cells")
     margin: float = param(0.5, 0.0, 30.0, help="unknown space (m) around the seen free space that holds belief")
     frontier_reach: float = param(10.0, 1.0, 50.0, help="unknown space (m) beyond a frontier that holds belief")
+    frontier_decay: float = param(5.0, 0.5, 100.0, scale="log",
+                                  help="distance (m) beyond a frontier over which the prior density falls by e")
     unknown_prior: float = param(0.5, 0.01, 1.0, scale="log",
                                  help="prior density of the source in unknown space, relative to seen free space")
     visited_radius: float = param(0.4, 0.0, 0.6, help="cells this close (m) to a visited place hold no source")
@@ -203,7 +205,8 @@ class BayesController(Controller):
 
     def _prior(self, window: Window, layers) -> np.ndarray:
         p = self.params
-        return log_prior(window, layers, self.visited.on(window), p.margin, p.frontier_reach, p.unknown_prior)
+        return log_prior(window, layers, self.visited.on(window), p.margin, p.frontier_reach, p.unknown_prior,
+                         p.frontier_decay)
 
     # -- observations -------------------------------------------------------------------------
 
@@ -274,8 +277,8 @@ class BayesController(Controller):
             plan = Plan(mode, window.centres[target].copy(), window.centres[path_to(pred, target)], self.decisions)
         xy = plan.target
         self._plan = plan
-        self._track_progress(xy, here)
         ahead = plan.ahead(here)
+        self._track_progress(xy, _length(np.vstack([here, ahead])))
         heading = heading_along(ahead, here, self.map.visible_from, 2 * p.step_length)
         step = min(p.step_length, _length(np.vstack([here, ahead]))) if mode == "commit" else p.step_length
         self._last = {"target": xy.tolist(), "mode": mode, "path": ahead, **info}
@@ -374,9 +377,10 @@ class BayesController(Controller):
 
     # -- remedies -----------------------------------------------------------------------------
 
-    def _track_progress(self, target: np.ndarray, here: np.ndarray) -> None:
-        """Give up a target the robot does not get 0.2 m closer to in ``patience`` decisions."""
-        dist = float(np.hypot(*(target - here)))
+    def _track_progress(self, target: np.ndarray, dist: float) -> None:
+        """Give up a target the robot does not get 0.2 m closer to in ``patience`` decisions,
+        ``dist`` (m) being what is left of the planned path: on a detour around a wall the
+        straight-line distance grows while the robot gets closer."""
         same = self._progress is not None and np.hypot(*(target - self._progress[0])) <= 2 * self.params.step_length
         if not same or dist < self._progress[1] - 0.2:
             self._progress = (target, dist, 0)
