@@ -9,10 +9,10 @@ steps, so a little longer than the straight line). Space beyond the frontiers ke
 until the map closes it off (a corridor that runs on beyond the laser's range may hold the
 source far down it), but the farther from where the robot could enter it, the less: to hold
 the source, a place deep in unknown space needs all the unseen space on the way to be free as
-well, and unknown space behind a long mapped wall is reached only around the wall's end. Cells within
-``visited_radius`` of a place the robot has been are excluded (the trial would have ended
-there). The posterior over (hypothesis, cell) is prior times evidence; the belief over cells
-marginalises the hypotheses.
+well, and unknown space behind a long mapped wall is reached only around the wall's end. Cells
+within ``visited_radius`` of a place the robot has been are excluded (the trial would have
+ended there). The posterior over (hypothesis, cell) is prior times evidence; the belief over
+cells marginalises the hypotheses.
 """
 
 from __future__ import annotations

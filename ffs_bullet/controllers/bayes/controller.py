@@ -16,11 +16,11 @@ Each decision, at the robot's position:
    wall, through the motion layer like every controller.
 
 Named ends and remedies: a target the robot does not get 0.2 m closer to (along its planned
-path) in ``patience`` decisions is given up (``forget_after`` decisions); looping between a few spots gives up the
-target, and ``max_loops`` such loops end the trial (``looping``); a belief with no cell left
-(every place excluded) forgets the visited places once and otherwise ends the trial
-(``belief_empty``); with no passable cell near the robot it steps straight toward the belief's
-best place (``straight``). After a trial :meth:`diagnose` tells how much belief was on the true
+path) in ``patience`` decisions is given up (``forget_after`` decisions); looping between a few
+spots gives up the target, and ``max_loops`` such loops end the trial (``looping``); a belief
+with no cell left (every place excluded) forgets the visited places once and otherwise ends the
+trial (``belief_empty``); with no passable cell near the robot it steps straight toward the
+belief's best place (``straight``). After a trial :meth:`diagnose` tells how much belief was on the true
 source.
 """
 
@@ -278,9 +278,10 @@ class BayesController(Controller):
         xy = plan.target
         self._plan = plan
         ahead = plan.ahead(here)
-        self._track_progress(xy, _length(np.vstack([here, ahead])))
+        left = _length(np.vstack([here, ahead]))
+        self._track_progress(xy, left)
         heading = heading_along(ahead, here, self.map.visible_from, 2 * p.step_length)
-        step = min(p.step_length, _length(np.vstack([here, ahead]))) if mode == "commit" else p.step_length
+        step = min(p.step_length, left) if mode == "commit" else p.step_length
         self._last = {"target": xy.tolist(), "mode": mode, "path": ahead, **info}
         return Decision(heading=heading, step_length=max(step, 0.05), target=(float(xy[0]), float(xy[1])), mode=mode,
                         info=info)
