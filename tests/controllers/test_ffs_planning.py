@@ -1,8 +1,6 @@
-import math
-
 import numpy as np
 
-from ffs_bullet.controllers.ffs.planning import grid_path, heading_along
+from ffs_bullet.controllers.ffs.planning import grid_path
 
 
 def l_shape():
@@ -25,13 +23,3 @@ def test_path_goes_around_the_corner_with_the_fewest_moves():
 def test_unreachable_goal_gives_an_empty_path():
     free = np.array([(i, 0) for i in range(5)] + [(i, 0) for i in range(7, 10)])
     assert len(grid_path(free, (0, 0), (9, 0))) == 0
-
-
-def test_heading_pulls_the_string_to_the_farthest_visible_cell():
-    path = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [2.0, 2.0]])
-    visible = lambda p, cells: cells[:, 1] < 0.5  # noqa: E731 - a wall hides the cells with y > 0.5
-    assert math.isclose(heading_along(path, np.zeros(2), visible, 10.0), 0.0)
-    everything = lambda p, cells: np.ones(len(cells), bool)  # noqa: E731
-    assert math.isclose(heading_along(path, np.zeros(2), everything, 10.0), math.atan2(2.0, 2.0))
-    # within a 2.3 m reach the farthest cell is (2, 1), 2.24 m away
-    assert math.isclose(heading_along(path, np.zeros(2), everything, 2.3), math.atan2(1.0, 2.0))

@@ -36,7 +36,7 @@ from ...errors import InputError
 from ...mapping import LineMap, MappingConfig
 from ...observation import Decision, Observation
 from ..base import Controller, TaskInfo
-from ..ffs.planning import heading_along
+from ...motion.paths import heading_along
 from ..params import param
 from .belief import Discs, log_prior, posterior
 from .grid import Window, map_layers, window_around

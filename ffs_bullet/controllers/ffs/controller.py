@@ -47,7 +47,8 @@ from ..base import Controller, TaskInfo
 from ..memory import RssMemory, mean_power
 from ..params import param, with_defaults
 from .equations import attraction, distance_lower_bound, force_direction, target_scores
-from .planning import grid_path, heading_along
+from ...motion.paths import heading_along
+from .planning import grid_path
 
 #: Cells whose room for the robot is checked at a time, in order of their eq. (15) score.
 ROOM_CHECK_BATCH = 32

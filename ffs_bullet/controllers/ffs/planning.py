@@ -7,7 +7,6 @@ Pure numpy. Cells are grid indices (i, j) of side ``size`` (m); the grid is 8-co
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
@@ -19,7 +18,7 @@ def grid_path(free_ij: np.ndarray, start_ij: tuple[int, int], goal_ij: tuple[int
     through ``free_ij`` (start and goal are allowed even if not free); empty when unreachable.
 
     Breadth-first search whose wavefront is advanced as whole arrays; string-pulling the
-    result (:func:`heading_along`) straightens its staircase.
+    result (:func:`ffs_bullet.motion.paths.heading_along`) straightens its staircase.
     """
     pts = np.vstack([free_ij, [start_ij], [goal_ij]])
     lo = pts.min(axis=0) - 1
@@ -47,16 +46,3 @@ def grid_path(free_ij: np.ndarray, start_ij: tuple[int, int], goal_ij: tuple[int
         chain.append(int(parent[chain[-1]]))
     cells = np.array(chain[::-1])
     return np.column_stack([cells // cols + lo[0], cells % cols + lo[1]])
-
-
-def heading_along(path_xy: np.ndarray, here: np.ndarray, visible, lookahead: float) -> float:
-    """Heading (rad) toward the farthest cell of ``path_xy`` (m) within ``lookahead`` (m) of the
-    robot that ``visible(p, cells)`` says it sees: the grid path's staircase is pulled straight,
-    but only over a short reach, so the heading keeps to the path's clearance around corners
-    and through doorways."""
-    near = np.hypot(*(path_xy - here).T) <= lookahead
-    near[: min(2, len(near))] = True
-    seen = visible(here, path_xy) & near
-    far = int(np.flatnonzero(seen).max()) if seen.any() else min(1, len(path_xy) - 1)
-    d = path_xy[far] - here
-    return math.atan2(d[1], d[0])
