@@ -67,8 +67,8 @@ class RadioSearchEnv(gym.Env):
     ``world``: a world name or YAML path, or a list of them; ``source``: a source name or a
     list (default: every source of each world); ``suite``: a shipped suite's name (``generated``)
     or a suite file instead of ``world``.
-    ``settings``: the trials' :class:`TrialSettings` (default: a trial's defaults, scan-matching
-    localization among them: the agent sees the pose the robot believes). ``max_step_length``
+    ``settings``: the trials' :class:`TrialSettings` (default: a trial's defaults; with
+    a localization other than ``truth`` the agent sees the pose the robot believes). ``max_step_length``
     (m, default twice the trials' step length) bounds the action's step. ``ffs_layers`` / ``occupancy`` add map
     images of ``map_pixels`` pixels a side at ``map_resolution`` m per pixel.
     """

@@ -91,7 +91,7 @@ class Budget:
 @dataclass(frozen=True)
 class TrialSettings:
     """How trials run: physics, laser, motion, radio, budgets and where the believed pose comes
-    from (``localization``, scan matching by default; each validated on creation)."""
+    from (``localization``, the simulator's pose by default; each validated on creation)."""
 
     sim: SimConfig = SimConfig()
     lidar: LidarConfig = LidarConfig()

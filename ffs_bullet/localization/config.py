@@ -13,9 +13,9 @@ from ..errors import InputError
 
 #: Where the pose a trial's controllers and motion layer use comes from.
 MODES = ("truth", "odometry", "scan-matching")
-#: The default of every trial: the robot localises itself, as the paper's did (docs/localization.md
-#: measures it against the simulator's pose; ``truth`` stays selectable everywhere).
-DEFAULT_MODE = "scan-matching"
+#: The default of every trial: the simulator's pose. Scan matching is one flag away and meets
+#: most of its targets, but not all (docs/localization.md), so it is not yet the default.
+DEFAULT_MODE = "truth"
 
 
 def _check(obj, limits: dict, prefix: str) -> None:
