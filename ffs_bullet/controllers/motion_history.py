@@ -1,5 +1,5 @@
-"""What the RSS-only searchers (GACRW, chemotaxis) read from their own motion: the direction of
-the step they last drove."""
+"""What searchers read from their own motion: the direction of the step they last drove (GACRW,
+chemotaxis) and whether they keep coming back to one spot (FFS, bayes)."""
 
 from __future__ import annotations
 
@@ -19,3 +19,14 @@ def motion_direction(previous: np.ndarray | None, here: np.ndarray, fallback: fl
         if math.hypot(d[0], d[1]) > MIN_MOTION:
             return math.atan2(d[1], d[0])
     return fallback
+
+
+def looping(visits: list[np.ndarray], here: np.ndarray, window: int, needed: int, radius: float) -> bool:
+    """Add ``here`` (m) to ``visits``, the decision positions kept for the last ``window``
+    decisions, and whether at least ``needed`` of them lie within ``radius`` (m) of it."""
+    visits.append(np.array(here, dtype=float))
+    del visits[:-window]
+    if len(visits) < needed:
+        return False
+    d = np.asarray(visits) - here
+    return int((np.einsum("ij,ij->i", d, d) < radius ** 2).sum()) >= needed

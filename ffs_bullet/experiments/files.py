@@ -3,6 +3,8 @@ output folders checked before any work."""
 
 from __future__ import annotations
 
+import csv
+import io
 import os
 import secrets
 import tempfile
@@ -50,3 +52,13 @@ def output_dir(path: str | Path, key: str = "--out") -> Path:
     os.close(fd)
     os.unlink(probe)
     return path
+
+
+def csv_text(rows: list[dict]) -> str:
+    """CSV text of ``rows`` (their keys, in the first row's order, as the header); None as an
+    empty field."""
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows([{k: "" if v is None else v for k, v in row.items()} for row in rows])
+    return buf.getvalue()

@@ -11,7 +11,6 @@ beside ours. Files are written atomically.
 
 from __future__ import annotations
 
-import csv
 import io
 import json
 import math
@@ -19,7 +18,7 @@ from pathlib import Path
 
 from ..world import load_world
 from .batch import Batch, BatchRun, finite
-from .files import atomic_write
+from .files import atomic_write, csv_text
 from .metrics import BAND, SHOWN_MAX, cost, summarize
 
 #: Fig. 11 of the paper and its text (50 trials x 3 sources per controller).
@@ -68,7 +67,7 @@ def write_study(folder: str | Path, batch: Batch, run: BatchRun) -> dict:
     paper = load_world(batch.world).name == PAPER_WORLD
     atomic_write(folder / "histogram.png", histogram_png(run.rows, list(batch.controllers), batch.world))
     table = table_rows(summary["controllers"], paper)
-    atomic_write(folder / "table.csv", _csv(table))
+    atomic_write(folder / "table.csv", csv_text(table))
     atomic_write(folder / "table.md", markdown(summary, table, paper))
     atomic_write(folder / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary
@@ -133,14 +132,6 @@ def table_rows(figures: dict, paper: bool = False) -> list[dict]:
                        paper_failed=theirs.get("failures"), paper_trials=PAPER_TRIALS if theirs else None)
         out.append(row)
     return out
-
-
-def _csv(table: list[dict]) -> str:
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(table[0]), lineterminator="\n")
-    writer.writeheader()
-    writer.writerows([{k: "" if v is None else v for k, v in row.items()} for row in table])
-    return buf.getvalue()
 
 
 def markdown(summary: dict, table: list[dict], paper: bool = False) -> str:

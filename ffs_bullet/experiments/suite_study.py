@@ -13,13 +13,12 @@ atomically into the batch folder.
 
 from __future__ import annotations
 
-import csv
 import io
 import json
 from pathlib import Path
 
 from .batch import BatchRun, SuiteBatch, finite
-from .files import atomic_write
+from .files import atomic_write, csv_text
 from .metrics import REFERENCE, ratios, summarize
 from .study import histogram_png, run_facts
 
@@ -57,7 +56,7 @@ def write_suite_study(folder: str | Path, batch: SuiteBatch, run: BatchRun) -> d
     if REFERENCE in batch.controllers and len(batch.controllers) > 1:
         atomic_write(folder / "ratio_by_kind.png", ratio_png(batch, run.rows))
     table = table_rows(summary)
-    atomic_write(folder / "table.csv", _csv(table))
+    atomic_write(folder / "table.csv", csv_text(table))
     atomic_write(folder / "table.md", markdown(summary, table))
     return summary
 
@@ -69,14 +68,6 @@ def table_rows(summary: dict) -> list[dict]:
         for c, f in k["controllers"].items():
             out.append({"kind": kind, "controller": c, **{key: f.get(key) for key, _ in COLUMNS}})
     return out
-
-
-def _csv(table: list[dict]) -> str:
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(table[0]), lineterminator="\n")
-    writer.writeheader()
-    writer.writerows([{k: "" if v is None else v for k, v in row.items()} for row in table])
-    return buf.getvalue()
 
 
 def _cell(key: str, value) -> str:

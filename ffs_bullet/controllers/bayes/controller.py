@@ -34,9 +34,10 @@ import numpy as np
 
 from ...errors import InputError
 from ...mapping import LineMap, MappingConfig
+from ...motion.paths import heading_along
 from ...observation import Decision, Observation
 from ..base import Controller, TaskInfo
-from ...motion.paths import heading_along
+from ..motion_history import looping
 from ..params import param
 from .belief import Discs, log_prior, posterior
 from .grid import Window, map_layers, window_around
@@ -408,12 +409,7 @@ class BayesController(Controller):
 
     def _looping(self, here: np.ndarray) -> bool:
         p = self.params
-        self.visits.append(here.copy())
-        del self.visits[:-p.loop_window]
-        if len(self.visits) < p.loop_visits:
-            return False
-        d = np.asarray(self.visits) - here
-        return int((np.einsum("ij,ij->i", d, d) < p.loop_radius ** 2).sum()) >= p.loop_visits
+        return looping(self.visits, here, p.loop_window, p.loop_visits, p.loop_radius)
 
     # -- reports ------------------------------------------------------------------------------
 

@@ -41,13 +41,14 @@ import numpy as np
 
 from ...errors import InputError
 from ...mapping import LineMap, MappingConfig, cell_indices
+from ...motion.paths import heading_along
 from ...observation import Decision, Observation
 from ...vectors import nearest_segment_distance, unit
 from ..base import Controller, TaskInfo
 from ..memory import RssMemory, mean_power
+from ..motion_history import looping
 from ..params import param, with_defaults
 from .equations import attraction, distance_lower_bound, force_direction, target_scores
-from ...motion.paths import heading_along
 from .planning import grid_path
 
 #: Cells whose room for the robot is checked at a time, in order of their eq. (15) score.
@@ -331,12 +332,7 @@ class FFSController(Controller):
 
     def _looping(self, here: np.ndarray) -> bool:
         p = self.params
-        self.visits.append(here.copy())
-        del self.visits[:-p.loop_window]
-        if len(self.visits) < p.loop_visits:
-            return False
-        d = np.asarray(self.visits) - here
-        return int((np.einsum("ij,ij->i", d, d) < p.loop_radius ** 2).sum()) >= p.loop_visits
+        return looping(self.visits, here, p.loop_window, p.loop_visits, p.loop_radius)
 
     def diagnose(self, source_position) -> dict:
         """Whether the cell holding the true source was discarded (for the trial's result)."""

@@ -15,8 +15,6 @@ writes the same files as an uninterrupted one.
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import warnings
 from pathlib import Path
@@ -24,7 +22,7 @@ from pathlib import Path
 import yaml
 
 from ..batch import TrialStore, finite
-from ..files import atomic_write
+from ..files import atomic_write, csv_text
 from ..metrics import figures
 from . import figures as fig
 from .runner import Evaluated, Tuning, evaluation_numbers, require_optuna
@@ -81,7 +79,7 @@ def write_report(tuning: Tuning, folder: str | Path, ev: Evaluated, requested: i
     heldout = {"best": ev.heldout_best, "default": ev.heldout_default}
     held = {k: obj.value(v) if v else None for k, v in heldout.items()}
 
-    atomic_write(folder / "evaluations.csv", _csv([_evaluation(folder, tuning, t, index[t.number], names)
+    atomic_write(folder / "evaluations.csv", csv_text([_evaluation(folder, tuning, t, index[t.number], names)
                                                    for t in complete]))
     atomic_write(folder / "best_params.yaml", (
         f"# Best parameters of {tuning.controller} from ffs-bullet tune: evaluation #{best_number} of "
@@ -139,14 +137,6 @@ def _heldout(folder: Path, sc, heldout: dict, held: dict, best_number: int) -> d
         labels + ["all held-out"], *[[f["objective"] for f in bars[k]] for k in ("best", "default")],
         *[[f["success_rate"] for f in bars[k]] for k in ("best", "default")],
         f"held-out, {sc.heldout_starts} trials a scenario: tuned (#{best_number}) vs defaults"))
-    atomic_write(folder / "heldout.csv", _csv([{"scenario": s, "parameters": k, **{
+    atomic_write(folder / "heldout.csv", csv_text([{"scenario": s, "parameters": k, **{
         c: v for c, v in per[k][s].items() if c != "failures"}} for s in labels for k in ("best", "default")]))
     return per
-
-
-def _csv(table: list[dict]) -> str:
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(table[0]), lineterminator="\n")
-    writer.writeheader()
-    writer.writerows([{k: "" if v is None else v for k, v in row.items()} for row in table])
-    return buf.getvalue()
