@@ -21,9 +21,10 @@ from __future__ import annotations
 
 import math
 import time
+from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import replace
 from typing import ClassVar
-from collections.abc import Callable
 
 import numpy as np
 
@@ -44,7 +45,7 @@ MIN_DISPLACEMENT = 0.05
 _FLOOR = np.diag([PREDICTION_FLOOR_XY ** 2, PREDICTION_FLOOR_XY ** 2, PREDICTION_FLOOR_YAW ** 2])
 
 
-class PoseEstimator:
+class PoseEstimator(ABC):
     """The interface the trial loop uses (see the module docstring); ``pose`` is the latest estimate."""
 
     mode: ClassVar[str] = ""
@@ -52,13 +53,13 @@ class PoseEstimator:
     scan_reach: float = 0.0
     pose: Pose
 
+    @abstractmethod
     def tick(self) -> Pose:
         """Update after a control period's physics; the believed pose now."""
-        raise NotImplementedError
 
+    @abstractmethod
     def odometry(self) -> tuple[float, float]:
         """The position (m) by which driven length is measured."""
-        raise NotImplementedError
 
     def correct(self, scan: LaserScan) -> LaserScan:
         """A scan just taken (placed at the current estimate); the estimate may move with it, and
