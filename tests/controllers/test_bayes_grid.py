@@ -107,3 +107,36 @@ def test_frontier_distance_goes_around_walls():
     assert d[w.flat(3, 0)] == 3.0  # a wall cell is reached one step after its free neighbour
     near = frontier_distance(w, frontier, passable, reach=5.0)
     assert np.isinf(near[w.flat(4, 0)]) and near[w.flat(2, 3)] == 5.0
+
+
+def test_frontier_distance_is_the_breadth_first_distance_of_random_grids():
+    from collections import deque
+
+    from ffs_bullet.controllers.bayes.belief import frontier_distance
+
+    def reference(ni, nj, frontier, passable, steps):
+        # plain breadth-first search over (i, j): passable cells pass the search on, blocked ones only receive it
+        out = np.full((ni, nj), np.inf)
+        queue = deque()
+        for i, j in zip(*np.nonzero(frontier.reshape(ni, nj))):
+            out[i, j] = 0
+            queue.append((i, j))
+        while queue:
+            i, j = queue.popleft()
+            if out[i, j] >= steps or (out[i, j] > 0 and not passable.reshape(ni, nj)[i, j]):
+                continue
+            for a, b in ((i - 1, j), (i + 1, j), (i, j - 1), (i, j + 1)):
+                if 0 <= a < ni and 0 <= b < nj and np.isinf(out[a, b]):
+                    out[a, b] = out[i, j] + 1
+                    queue.append((a, b))
+        return out.ravel()
+
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        ni, nj = (int(v) for v in rng.integers(1, 30, 2))
+        w = Window(0.5, 0, 0, ni, nj)
+        passable = rng.random(w.count) < rng.uniform(0.3, 0.95)
+        frontier = passable & (rng.random(w.count) < 0.03)
+        reach = float(rng.uniform(0.0, 12.0))
+        want = reference(ni, nj, frontier, passable, int(reach / 0.5)) * 0.5
+        assert np.array_equal(frontier_distance(w, frontier, passable, reach), want)

@@ -94,18 +94,20 @@ def log_prior(window: Window, layers: MapLayers, visited: np.ndarray, margin: fl
 def frontier_distance(window: Window, frontier: np.ndarray, passable: np.ndarray, reach: float) -> np.ndarray:
     """Distance (m; inf beyond ``reach``) of every cell from the nearest ``frontier`` cell in
     4-connected steps through ``passable`` cells (flat masks); a blocked cell next to a reached
-    one is reached one step later (it holds free space on that side)."""
+    one is reached one step later (it holds free space on that side). A breadth-first search
+    that touches only each step's ring of new cells."""
+    ni, nj = window.shape
     out = np.full(window.count, np.inf)
-    grid = frontier.reshape(window.shape)
-    mask = passable.reshape(window.shape)
-    out[frontier] = 0.0
+    ring = np.flatnonzero(frontier)
+    out[ring] = 0.0
     for step in range(1, int(reach / window.size) + 1):
-        grown = ndimage.binary_dilation(grid, structure=_FOUR)
-        fresh = grown & ~grid
-        if not fresh.any():
+        if not len(ring):
             break
-        out[fresh.ravel() & ~np.isfinite(out)] = step * window.size
-        grid = grown & mask
+        i, j = np.divmod(ring, nj)
+        near = np.concatenate([ring[i > 0] - nj, ring[i < ni - 1] + nj, ring[j > 0] - 1, ring[j < nj - 1] + 1])
+        near = np.unique(near[np.isinf(out[near])])
+        out[near] = step * window.size
+        ring = near[passable[near]]
     return out
 
 
