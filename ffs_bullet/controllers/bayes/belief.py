@@ -95,20 +95,27 @@ def frontier_distance(window: Window, frontier: np.ndarray, passable: np.ndarray
     """Distance (m; inf beyond ``reach``) of every cell from the nearest ``frontier`` cell in
     4-connected steps through ``passable`` cells (flat masks); a blocked cell next to a reached
     one is reached one step later (it holds free space on that side). A breadth-first search
-    that touches only each step's ring of new cells."""
+    that touches only each step's ring of new cells, on the grid padded by a reached border so
+    that a neighbour is an index offset."""
     ni, nj = window.shape
-    out = np.full(window.count, np.inf)
-    ring = np.flatnonzero(frontier)
+    width = nj + 2
+    out = np.full((ni + 2, width), np.inf)
+    out[[0, -1], :] = out[:, [0, -1]] = -1.0  # the border: never reached again
+    open_ = np.zeros((ni + 2, width), dtype=bool)
+    open_[1:-1, 1:-1] = passable.reshape(ni, nj)
+    out, open_ = out.ravel(), open_.ravel()
+    ring = np.flatnonzero(np.pad(frontier.reshape(ni, nj), 1).ravel())
     out[ring] = 0.0
+    steps = np.array([-width, width, -1, 1])
     for step in range(1, int(reach / window.size) + 1):
         if not len(ring):
             break
-        i, j = np.divmod(ring, nj)
-        near = np.concatenate([ring[i > 0] - nj, ring[i < ni - 1] + nj, ring[j > 0] - 1, ring[j < nj - 1] + 1])
-        near = np.unique(near[np.isinf(out[near])])
-        out[near] = step * window.size
-        ring = near[passable[near]]
-    return out
+        near = (ring[:, None] + steps).ravel()
+        fresh = np.zeros(len(out), dtype=bool)
+        fresh[near[np.isinf(out[near])]] = True
+        out[fresh] = step * window.size
+        ring = np.flatnonzero(fresh & open_)
+    return out.reshape(ni + 2, width)[1:-1, 1:-1].ravel()
 
 
 def _within(window: Window, cells: np.ndarray, distance: float) -> np.ndarray:
