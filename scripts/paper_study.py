@@ -1,7 +1,7 @@
 """The paper's hallway study (section 4.2.2, Fig. 11) in full: steinman6, sources A, B and C,
-50 paired trials each for FFS, FFS with the paper's rules alone (ffs-paper), GACRW, TGS,
-chemotaxis and the oracle (900 trials), on 2 worker processes. Writes trials.jsonl,
-summary.json, histogram.png, table.md and table.csv into the output folder. Resumable: rerun
+50 paired trials each for FFS, the belief searcher (bayes), FFS with the paper's rules alone
+(ffs-paper), GACRW, TGS, chemotaxis and the oracle (1050 trials), on 2 worker processes.
+Writes trials.jsonl, summary.json, histogram.png, table.md and table.csv into the output folder. Resumable: rerun
 the same command to finish an interrupted study. At the end it prints the study's physics
 floor: the trials' simulated seconds over the physics-only real-time factor (the wheel commands
 of a few FFS trials replayed open loop, measured just then) over the workers, the time the study
@@ -24,7 +24,7 @@ from ffs_bullet.experiments.study import write_study
 from ffs_bullet.experiments.trial import TrialSettings
 from ffs_bullet.localization import DEFAULT_MODE, MODES, LocalizationConfig
 
-CONTROLLERS = ("ffs", "ffs-paper", "gacrw", "tgs", "chemotaxis", "oracle")
+CONTROLLERS = ("ffs", "bayes", "ffs-paper", "gacrw", "tgs", "chemotaxis", "oracle")
 SOURCES = ("A", "B", "C")
 
 
