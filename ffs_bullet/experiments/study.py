@@ -33,7 +33,8 @@ PAPER_TRIALS = 150
 #: The world the paper's hallway study ran in: only its tables get the paper's columns.
 PAPER_WORLD = "steinman6"
 BIN_WIDTH = 0.4
-TITLES = {"ffs": "Force field search", "bayes": "Belief search (infotaxis on its own map)", "ffs-paper": "Force field search, the paper's rules alone",
+TITLES = {"ffs": "Force field search", "bayes": "Belief search (infotaxis on its own map)",
+          "ffs-paper": "Force field search, the paper's rules alone",
           "gacrw": "Gradient ascent with correlated random walks", "tgs": "Theseus gradient search",
           "chemotaxis": "Chemotaxis", "ga": "Gradient ascent", "oracle": "Oracle (geodesic path, knows the map)"}
 
