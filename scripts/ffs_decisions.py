@@ -1,0 +1,158 @@
+"""Replay FFS decisions offline: time each one in CPU time and check that they are unchanged.
+
+``capture`` runs closed-loop FFS trials and stores every observation its controller was given,
+with the trial's task and generator state, and the decisions it took; ``replay`` feeds the same
+observations to a fresh controller of the code as it is now, times each decision (CPU time,
+this process) and compares the decisions with the stored ones (heading, step, target, mode and
+info, to 1e-9). A change that leaves FFS's decisions the same replays with 0 differences.
+
+    python scripts/ffs_decisions.py capture FILE [--world steinman6] [--sources A,B,C] [--seeds 1,2,3]
+    python scripts/ffs_decisions.py replay FILE [--repeat 3] [--profile]
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import hashlib
+import pickle
+import statistics
+import time
+
+import numpy as np
+
+from ffs_bullet.controllers import controller_class
+from ffs_bullet.experiments.trial import TrialSpec, run_trial
+
+
+def map_digest(controller) -> dict:
+    """Digests of the controller's map (L_k, B_k, the cells of S_k and of B_k) and of D: equal
+    digests mean the map was built bit for bit alike."""
+    m, size = controller.map, controller.params.cell_size
+    parts = {"lines": m.lines, "compensation": m.compensation, "cells": m.detected_cells(size)[1],
+             "bcells": m.compensation_cells(size)[0], "discarded": controller.discarded}
+    return {k: hashlib.sha1(np.ascontiguousarray(v).tobytes()).hexdigest() for k, v in parts.items()}
+
+
+def capture(path: str, world: str, sources, seeds, controller: str) -> None:
+    cls = controller_class(controller)
+    reset, decide = cls.reset, cls.decide
+    trials: list[dict] = []
+
+    def recording_reset(self, task, rng):
+        trials.append({"params": self.params, "task": task, "rng": copy.deepcopy(rng.bit_generator.state),
+                       "observations": [], "decisions": [], "maps": []})
+        return reset(self, task, rng)
+
+    def recording_decide(self, obs):
+        trials[-1]["observations"].append(pickle.dumps(obs))
+        decision = decide(self, obs)
+        trials[-1]["decisions"].append(decision)
+        trials[-1]["maps"].append(map_digest(self))
+        return decision
+
+    cls.reset, cls.decide = recording_reset, recording_decide
+    for source in sources:
+        for seed in seeds:
+            run_trial(TrialSpec(world=world, source=source, controller=controller, seed=seed))
+    cls.reset, cls.decide = reset, decide
+    with open(path, "wb") as f:
+        pickle.dump({"controller": controller, "trials": trials}, f)
+    print(f"{sum(len(t['decisions']) for t in trials)} decisions of {len(trials)} trials stored in {path}")
+
+
+def _differences(a, b, tol: float = 1e-9) -> list[str]:
+    out = []
+    for name in ("heading", "step_length", "target", "mode", "done", "reason"):
+        x, y = getattr(a, name), getattr(b, name)
+        if isinstance(x, float) and isinstance(y, float):
+            if not (x == y or abs(x - y) <= tol):
+                out.append(f"{name} {x!r} != {y!r}")
+        elif isinstance(x, tuple) and isinstance(y, tuple) and len(x) == len(y):
+            if any(abs(u - v) > tol for u, v in zip(x, y)):
+                out.append(f"{name} {x!r} != {y!r}")
+        elif x != y:
+            out.append(f"{name} {x!r} != {y!r}")
+    for key in set(a.info) | set(b.info):
+        x, y = a.info.get(key), b.info.get(key)
+        if not np.allclose(np.asarray(x, dtype=float), np.asarray(y, dtype=float), rtol=0, atol=tol):
+            out.append(f"info[{key}] {x!r} != {y!r}")
+    return out
+
+
+def replay(path: str, repeat: int, profile: bool) -> None:
+    with open(path, "rb") as f:
+        stored = pickle.load(f)
+    cls = controller_class(stored["controller"])
+    times: list[float] = []  # per decision, the least over the repeats
+    differ = maps_differ = 0
+    runs = []
+    for trial in stored["trials"]:
+        runs.append((trial, [pickle.loads(o) for o in trial["observations"]]))
+    profiler = None
+    if profile:
+        import cProfile
+        profiler = cProfile.Profile()
+    for r in range(max(1, repeat)):
+        at = 0
+        for trial, observations in runs:
+            ctl = cls(trial["params"])
+            rng = np.random.default_rng()
+            rng.bit_generator.state = copy.deepcopy(trial["rng"])
+            ctl.reset(trial["task"], rng)
+            for k, (obs, want) in enumerate(zip(observations, trial["decisions"])):
+                if profiler is not None:
+                    profiler.enable()
+                t0 = time.process_time()
+                got = ctl.decide(obs)
+                dt = time.process_time() - t0
+                if profiler is not None:
+                    profiler.disable()
+                if r == 0:
+                    times.append(dt)
+                    diff = _differences(got, want)
+                    if "maps" in trial:
+                        got_map, want_map = map_digest(ctl), trial["maps"][k]
+                        bad = [name for name in want_map if got_map[name] != want_map[name]]
+                        if bad:
+                            maps_differ += 1
+                            if maps_differ <= 5:
+                                print(f"decision {k} of a trial: the map differs ({', '.join(bad)})")
+                    if diff:
+                        differ += 1
+                        if differ <= 5:
+                            print(f"decision {k} of a trial differs: {'; '.join(diff)}")
+                else:
+                    times[at] = min(times[at], dt)
+                at += 1
+    n = len(times)
+    print(f"{n} decisions, {differ} differ, {maps_differ} with maps not bit for bit alike; CPU ms per decision: median {1000 * statistics.median(times):.3f}, "
+          f"mean {1000 * statistics.fmean(times):.3f}, total {sum(times):.2f} s")
+    if profiler is not None:
+        import pstats
+        pstats.Stats(profiler).sort_stats("cumulative").print_stats(45)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    c = sub.add_parser("capture")
+    c.add_argument("file")
+    c.add_argument("--world", default="steinman6")
+    c.add_argument("--sources", default="A,B,C")
+    c.add_argument("--seeds", default="1,2,3")
+    c.add_argument("--controller", default="ffs")
+    r = sub.add_parser("replay")
+    r.add_argument("file")
+    r.add_argument("--repeat", type=int, default=1)
+    r.add_argument("--profile", action="store_true")
+    args = parser.parse_args()
+    if args.command == "capture":
+        capture(args.file, args.world, args.sources.split(","), [int(s) for s in args.seeds.split(",")],
+                args.controller)
+    else:
+        replay(args.file, args.repeat, args.profile)
+
+
+if __name__ == "__main__":
+    main()
