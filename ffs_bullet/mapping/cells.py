@@ -43,6 +43,10 @@ class CellGrid:
         self.size = float(size)
         self.mask = np.zeros((0, 0), dtype=bool)
         self.i0 = self.j0 = 0
+        # the marked cells' ids (ascending) and centres, kept up to date by :meth:`add`
+        self._ids = np.empty(0, dtype=np.int64)
+        self._centres = np.empty((0, 2))
+        self._listed = True
 
     def _window(self, bounds) -> tuple[slice, slice, np.ndarray] | None:
         """Index ranges of the cells whose centres lie in ``bounds`` (the raster grown to hold them)."""
@@ -84,6 +88,7 @@ class CellGrid:
         lo, hi = ij.min(axis=0), ij.max(axis=0)
         self._grow(int(lo[0]), int(hi[0]), int(lo[1]), int(hi[1]))
         self.mask[ij[:, 0] - self.i0, ij[:, 1] - self.j0] = True
+        self._listed = False
 
     def near_marked(self, points: np.ndarray) -> np.ndarray:
         """Whether each of ``points`` (n, 2) in m has a marked cell among those of the corners of
@@ -93,10 +98,13 @@ class CellGrid:
         if not ni:
             return np.zeros(len(points), dtype=bool)
         q = 0.45 * self.size
-        corner = np.floor((points[:, None, :] + np.array([[-q, -q], [-q, q], [q, -q], [q, q]])) / self.size)
-        i = np.clip(corner[..., 0].astype(np.int64) - self.i0, 0, ni - 1)  # the raster's rim is never marked
-        j = np.clip(corner[..., 1].astype(np.int64) - self.j0, 0, nj - 1)
-        return self.mask[i, j].any(axis=1)
+        # each point's low and high corner cells along x and y (the raster's rim is never marked)
+        corner = np.floor((points[:, None, :] + np.array([[-q], [q]])) / self.size).astype(np.int64)
+        corner -= np.array([self.i0, self.j0])
+        np.clip(corner, 0, np.array([ni - 1, nj - 1]), out=corner)
+        i, j = corner[:, :, 0], corner[:, :, 1]
+        flat = self.mask.ravel()
+        return flat[i[:, :, None] * nj + j[:, None, :]].reshape(len(points), 4).any(axis=1)
 
     def add(self, bounds, contains) -> None:
         """Mark the cells inside ``bounds`` whose centres ``contains`` ((n, 2) -> bool (n,)) accepts;
@@ -106,12 +114,24 @@ class CellGrid:
             return
         si, sj, base = window
         sub = self.mask[si, sj]
-        ii, jj = np.nonzero(~sub)
-        if not len(ii):
+        free = np.flatnonzero(~sub)  # row-major: by i, then j, like the ids
+        if not len(free):
             return
-        centres = np.column_stack([(ii + base[0] + 0.5) * self.size, (jj + base[1] + 0.5) * self.size])
+        ii, jj = np.divmod(free, sub.shape[1])
+        i, j = ii + base[0], jj + base[1]
+        centres = np.empty((len(free), 2))
+        centres[:, 0], centres[:, 1] = (i + 0.5) * self.size, (j + 0.5) * self.size
         inside = contains(centres)
         sub[ii[inside], jj[inside]] = True
+        if self._listed and inside.any():
+            new = cell_ids(i[inside], j[inside])
+            at = np.searchsorted(self._ids, new) + np.arange(len(new))  # their places in the merged list
+            old = np.ones(len(self._ids) + len(new), dtype=bool)
+            old[at] = False
+            ids, merged = np.empty(len(old), dtype=np.int64), np.empty((len(old), 2))
+            ids[at], ids[old] = new, self._ids
+            merged[at], merged[old] = centres[inside], self._centres
+            self._ids, self._centres = ids, merged
 
     def add_area(self, area) -> None:
         """Mark the cells whose centres lie in a shapely polygonal ``area``."""
@@ -122,10 +142,13 @@ class CellGrid:
 
     def cells(self) -> tuple[np.ndarray, np.ndarray]:
         """Centres (n, 2) in m and ids (n,) of the marked cells, ids ascending."""
-        ii, jj = np.nonzero(self.mask)
-        i, j = ii + self.i0, jj + self.j0
-        centres = np.column_stack([(i + 0.5) * self.size, (j + 0.5) * self.size])
-        return centres, cell_ids(i, j)
+        if not self._listed:
+            ii, jj = np.nonzero(self.mask)
+            i, j = ii + self.i0, jj + self.j0
+            self._centres = np.column_stack([(i + 0.5) * self.size, (j + 0.5) * self.size])
+            self._ids = cell_ids(i, j)
+            self._listed = True
+        return self._centres.copy(), self._ids.copy()
 
 
 def cut_segments(segments: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:

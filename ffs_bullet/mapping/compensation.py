@@ -38,36 +38,35 @@ def _explained(edges: np.ndarray, lines: np.ndarray, eps: float):
     if not len(lines):
         return np.empty(0, dtype=np.int64), np.empty(0), np.empty(0)
     edge_id, line_id = _near_boxes(edges, lines, eps)
+    n = len(edge_id)
     a = edges[edge_id, :2]
-    e = edges[edge_id, 2:] - a
-    q0, q1 = lines[line_id, :2], lines[line_id, 2:]
-    w = q1 - q0
+    e = (edges[:, 2:] - edges[:, :2])[edge_id]
+    w = lines[:, 2:] - lines[:, :2]
     wlen = np.maximum(np.hypot(w[:, 0], w[:, 1]), 1e-12)
-    w = w / wlen[:, None]
-    rel = a - q0
-    side_lo, side_hi = _linear_interval(cross(w, rel), cross(w, e), -eps, eps)
-    run_lo, run_hi = _linear_interval(np.einsum("ij,ij->i", w, rel), np.einsum("ij,ij->i", w, e), 0.0, wlen)
-    rect_lo, rect_hi = np.maximum(side_lo, run_lo), np.minimum(side_hi, run_hi)
-    cap0_lo, cap0_hi = _disc_interval(rel, e, eps)
-    cap1_lo, cap1_hi = _disc_interval(a - q1, e, eps)
-    lo = np.full(len(edge_id), np.inf)
-    hi = np.full(len(edge_id), -np.inf)
-    for c_lo, c_hi in ((rect_lo, rect_hi), (cap0_lo, cap0_hi), (cap1_lo, cap1_hi)):
-        ok = c_lo <= c_hi
-        lo = np.where(ok, np.minimum(lo, c_lo), lo)
-        hi = np.where(ok, np.maximum(hi, c_hi), hi)
-    lo, hi = np.maximum(lo, 0.0), np.minimum(hi, 1.0)
+    w = (w / wlen[:, None])[line_id]
+    rel = a - lines[line_id, :2]
+    # the slab of the capsule's side (across the line) and of its length (along it), then its
+    # two round caps, each as one array pass over every pair
+    across = np.concatenate([cross(w, rel), np.einsum("ij,ij->i", w, rel)])
+    rate = np.concatenate([cross(w, e), np.einsum("ij,ij->i", w, e)])
+    slab_lo, slab_hi = _linear_interval(across, rate, np.repeat([-eps, 0.0], n),
+                                        np.concatenate([np.full(n, eps), wlen[line_id]]))
+    cap_lo, cap_hi = _disc_interval(np.concatenate([rel, a - lines[line_id, 2:]]), np.concatenate([e, e]), eps)
+    c_lo = np.stack([np.maximum(slab_lo[:n], slab_lo[n:]), cap_lo[:n], cap_lo[n:]])
+    c_hi = np.stack([np.minimum(slab_hi[:n], slab_hi[n:]), cap_hi[:n], cap_hi[n:]])
+    ok = c_lo <= c_hi
+    lo = np.maximum(np.where(ok, c_lo, np.inf).min(axis=0), 0.0)
+    hi = np.minimum(np.where(ok, c_hi, -np.inf).max(axis=0), 1.0)
     ok = lo < hi
     return edge_id[ok], lo[ok], hi[ok]
 
 
 def _near_boxes(edges: np.ndarray, lines: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
     """(edge, line) pairs whose bounding boxes, the lines' grown by ``eps``, overlap."""
-    ex0, ex1 = np.minimum(edges[:, 0], edges[:, 2]), np.maximum(edges[:, 0], edges[:, 2])
-    ey0, ey1 = np.minimum(edges[:, 1], edges[:, 3]), np.maximum(edges[:, 1], edges[:, 3])
-    lx0, lx1 = np.minimum(lines[:, 0], lines[:, 2]) - eps, np.maximum(lines[:, 0], lines[:, 2]) + eps
-    ly0, ly1 = np.minimum(lines[:, 1], lines[:, 3]) - eps, np.maximum(lines[:, 1], lines[:, 3]) + eps
-    overlap = (ex0[:, None] <= lx1) & (ex1[:, None] >= lx0) & (ey0[:, None] <= ly1) & (ey1[:, None] >= ly0)
+    e_lo, e_hi = np.minimum(edges[:, :2], edges[:, 2:]), np.maximum(edges[:, :2], edges[:, 2:])
+    l_lo, l_hi = np.minimum(lines[:, :2], lines[:, 2:]) - eps, np.maximum(lines[:, :2], lines[:, 2:]) + eps
+    overlap = ((e_lo[:, None, 0] <= l_hi[:, 0]) & (e_hi[:, None, 0] >= l_lo[:, 0])
+               & (e_lo[:, None, 1] <= l_hi[:, 1]) & (e_hi[:, None, 1] >= l_lo[:, 1]))
     return np.nonzero(overlap)
 
 
@@ -76,10 +75,9 @@ def _linear_interval(f0, f1, low, high):
     flat = np.abs(f1) < 1e-12
     with np.errstate(divide="ignore", invalid="ignore"):
         ta, tb = (low - f0) / f1, (high - f0) / f1
-    lo, hi = np.minimum(ta, tb), np.maximum(ta, tb)
     inside = (f0 >= low) & (f0 <= high)
-    lo = np.where(flat, np.where(inside, -np.inf, np.inf), lo)
-    hi = np.where(flat, np.where(inside, np.inf, -np.inf), hi)
+    lo = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(ta, tb))
+    hi = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(ta, tb))
     return lo, hi
 
 

@@ -51,7 +51,10 @@ def segment_lengths(segments: np.ndarray) -> np.ndarray:
 
 def boundary_edges(area) -> tuple[np.ndarray, np.ndarray]:
     """Edges (k, 4) of every ring of a polygonal ``area`` and the ring index of each (ascending)."""
-    rings = shapely.get_rings(shapely.get_parts(area))
-    coords, ring = shapely.get_coordinates(rings, return_index=True)
+    if area.geom_type == "Polygon" and not shapely.get_num_interior_rings(area):
+        coords = shapely.get_coordinates(area)  # one ring: no ring objects to build
+        ring = np.zeros(len(coords), dtype=np.intp)
+    else:
+        coords, ring = shapely.get_coordinates(shapely.get_rings(shapely.get_parts(area)), return_index=True)
     same = ring[1:] == ring[:-1]
     return np.column_stack([coords[:-1], coords[1:]])[same], ring[:-1][same]

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from shapely.geometry import Polygon
@@ -51,10 +52,17 @@ class View:
     full: bool
     surface: np.ndarray
 
-    @property
+    @cached_property
+    def _offsets(self) -> np.ndarray:
+        """The vertices at ``angles`` relative to ``origin`` (m)."""
+        return self.ranges[:, None] * np.column_stack([np.cos(self.angles), np.sin(self.angles)])
+
+    @cached_property
     def vertices(self) -> np.ndarray:
-        xy = self.origin + self.ranges[:, None] * np.column_stack([np.cos(self.angles), np.sin(self.angles)])
-        return xy if self.full else np.vstack([self.origin, xy])
+        xy = self.origin + self._offsets
+        xy = xy if self.full else np.vstack([self.origin, xy])
+        xy.flags.writeable = False
+        return xy
 
     def polygon(self) -> Polygon:
         xy = self.vertices
@@ -79,9 +87,7 @@ class View:
             inside = phi <= self.angles[-1]
             k = np.minimum(k, n - 2)
             nxt = k + 1
-        a_ang, b_ang = self.angles[k], self.angles[nxt]
-        a = self.ranges[k, None] * np.column_stack([np.cos(a_ang), np.sin(a_ang)])
-        b = self.ranges[nxt, None] * np.column_stack([np.cos(b_ang), np.sin(b_ang)])
+        a, b = self._offsets[k], self._offsets[nxt]
         with np.errstate(divide="ignore", invalid="ignore"):
             edge = cross(b, a) * rho / cross(b - a, rel)
         return inside & ((rho == 0) | (rho < edge))
