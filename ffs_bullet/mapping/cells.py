@@ -98,13 +98,19 @@ class CellGrid:
         if not ni:
             return np.zeros(len(points), dtype=bool)
         q = 0.45 * self.size
-        # each point's low and high corner cells along x and y (the raster's rim is never marked)
-        corner = np.floor((points[:, None, :] + np.array([[-q], [q]])) / self.size).astype(np.int64)
-        corner -= np.array([self.i0, self.j0])
-        np.clip(corner, 0, np.array([ni - 1, nj - 1]), out=corner)
-        i, j = corner[:, :, 0], corner[:, :, 1]
+        # rows: x - q, x + q, y - q, y + q, turned into the corners' raster indices (the raster's
+        # rim is never marked, so clipping onto it changes nothing)
+        c = np.empty((4, len(points)))
+        c[:2], c[2:] = points[:, 0], points[:, 1]
+        c += np.array([[-q], [q], [-q], [q]])
+        c /= self.size
+        idx = np.floor(c, out=c).astype(np.int64)
+        idx -= np.array([[self.i0], [self.i0], [self.j0], [self.j0]])
+        np.maximum(idx, 0, out=idx)
+        np.minimum(idx, np.array([[ni - 1], [ni - 1], [nj - 1], [nj - 1]]), out=idx)
         flat = self.mask.ravel()
-        return flat[i[:, :, None] * nj + j[:, None, :]].reshape(len(points), 4).any(axis=1)
+        lo, hi = idx[0] * nj, idx[1] * nj
+        return flat[lo + idx[2]] | flat[lo + idx[3]] | flat[hi + idx[2]] | flat[hi + idx[3]]
 
     def add(self, bounds, contains) -> None:
         """Mark the cells inside ``bounds`` whose centres ``contains`` ((n, 2) -> bool (n,)) accepts;
