@@ -78,15 +78,13 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
 def _grow(pts, starts, stops, centre, direction, lo, hi, tol: float, reach: int):
     """Extend each interval over up to ``reach`` neighbouring points of its cluster [lo, hi] that
     lie within ``tol`` (m) of its line (the points a split left near a corner)."""
-    g = np.arange(1, reach + 1)
-    out = []
-    for end, sign, bound in ((stops, 1, hi), (starts, -1, lo)):
-        idx = end[:, None] + sign * g
-        inside = (idx <= bound[:, None]) if sign > 0 else (idx >= bound[:, None])
-        q = pts[np.clip(idx, 0, len(pts) - 1)] - centre[:, None, :]
-        near = inside & (np.abs(cross(direction[:, None, :], q)) <= tol)
-        out.append(np.cumprod(near, axis=1).sum(axis=1))
-    return starts - out[1], stops + out[0]
+    sign = np.array([[1], [-1]])  # row 0: onward from the stops, row 1: back from the starts
+    idx = np.stack([stops, starts]) + sign * np.arange(1, reach + 1)[:, None, None]  # (reach, 2, n)
+    inside = sign * (idx - np.stack([hi, lo])) <= 0
+    at = np.minimum(np.maximum(idx, 0), len(pts) - 1)
+    across = direction[:, 0] * (pts[at, 1] - centre[:, 1]) - direction[:, 1] * (pts[at, 0] - centre[:, 0])
+    count = np.cumprod(inside & (np.abs(across) <= tol), axis=0).sum(axis=0)
+    return starts - count[1], stops + count[0]
 
 
 def _clusters(points, ranges, angles, hits, cyclic, config):
@@ -113,10 +111,12 @@ def _breaks(points, ranges, angles, hits, cyclic, config) -> np.ndarray:
     jump from the previous hit, one the breakpoint rule does not explain or wider than
     ``passable_gap`` (index 0 looks back across the wrap of a full-circle scan)."""
     p = points[hits]
-    gap = np.hypot(*np.diff(p, axis=0).T)
+    step = p[1:] - p[:-1]
+    gap = np.hypot(step[:, 0], step[:, 1])
     breaks = np.empty(len(hits), dtype=bool)
-    limit = np.minimum(jump_limit(ranges[hits[:-1]], np.diff(angles[hits]), config), config.passable_gap)
-    breaks[1:] = (np.diff(hits) > 2) | (gap > limit)
+    a = angles[hits]
+    limit = np.minimum(jump_limit(ranges[hits[:-1]], a[1:] - a[:-1], config), config.passable_gap)
+    breaks[1:] = (hits[1:] - hits[:-1] > 2) | (gap > limit)
     breaks[0] = True
     if cyclic and hits[0] + len(angles) - hits[-1] <= 2:
         wrap = angles[hits[0]] + 2 * np.pi - angles[hits[-1]]
@@ -147,7 +147,7 @@ def _split(pts: np.ndarray, starts: np.ndarray, stops: np.ndarray, threshold: fl
         split = (worst > threshold * np.hypot(chord[:, 0], chord[:, 1])) & (n >= 3)
         done_s.append(starts[~split])
         done_e.append(stops[~split])
-        at_worst = np.flatnonzero(split[group] & (area == worst[group]))
+        at_worst = (split[group] & (area == worst[group])).nonzero()[0]
         g = group[at_worst]
         first = np.ones(len(g), dtype=bool)
         first[1:] = g[1:] != g[:-1]

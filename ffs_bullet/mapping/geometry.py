@@ -16,7 +16,8 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def prefix_moments(points: np.ndarray) -> np.ndarray:
     """(m + 1, 6) running sums of the point moments; rows ``e + 1`` minus ``s`` give points s..e."""
     x, y = points[:, 0], points[:, 1]
-    terms = np.column_stack([np.ones_like(x), x, y, x * x, x * y, y * y])
+    terms = np.empty((len(points), MOMENTS))
+    terms[:, 0], terms[:, 1], terms[:, 2], terms[:, 3], terms[:, 4], terms[:, 5] = 1.0, x, y, x * x, x * y, y * y
     out = np.zeros((len(points) + 1, MOMENTS))
     np.cumsum(terms, axis=0, out=out[1:])
     return out
@@ -36,7 +37,10 @@ def fit_moments(moments: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
     theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
     half = 0.5 * (sxx + syy)
     residual = np.maximum(half - np.hypot(0.5 * (sxx - syy), sxy), 0.0)
-    return np.column_stack([cx, cy]), np.column_stack([np.cos(theta), np.sin(theta)]), residual
+    centre, direction = np.empty((len(n), 2)), np.empty((len(n), 2))
+    centre[:, 0], centre[:, 1] = cx, cy
+    direction[:, 0], direction[:, 1] = np.cos(theta), np.sin(theta)
+    return centre, direction, residual
 
 
 def along(points: np.ndarray, centre: np.ndarray, direction: np.ndarray) -> np.ndarray:
