@@ -126,8 +126,9 @@ def replay(path: str, repeat: int, profile: bool) -> None:
                     times[at] = min(times[at], dt)
                 at += 1
     n = len(times)
-    print(f"{n} decisions, {differ} differ, {maps_differ} with maps not bit for bit alike; CPU ms per decision: median {1000 * statistics.median(times):.3f}, "
-          f"mean {1000 * statistics.fmean(times):.3f}, total {sum(times):.2f} s")
+    print(f"{n} decisions, {differ} differ, {maps_differ} with maps not bit for bit alike; CPU ms per decision: "
+          f"median {1000 * statistics.median(times):.3f}, mean {1000 * statistics.fmean(times):.3f}, "
+          f"total {sum(times):.2f} s")
     if profiler is not None:
         import pstats
         pstats.Stats(profiler).sort_stats("cumulative").print_stats(45)

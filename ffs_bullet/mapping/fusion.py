@@ -113,22 +113,24 @@ class LineStore:
     def _compatible_pairs(self, changed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Pairs (i changed, j < i or j unchanged) of lines that describe one wall."""
         cfg = self.config
-        idx = np.flatnonzero(changed)
+        idx = changed.nonzero()[0]
         i = np.repeat(idx, len(self))
-        j = np.tile(np.arange(len(self)), len(idx))
+        j = np.broadcast_to(np.arange(len(self)), (len(idx), len(self))).ravel()
         keep = ((j < i) | ~changed[j]) & (np.abs(cross(self.direction[i], self.direction[j]))
                                            <= math.sin(cfg.merge_angle))
         i, j = i[keep], j[keep]
         if not len(i):
             return i, j
-        length = np.hypot(*(self.ends[:, 2:] - self.ends[:, :2]).T)
+        length = segment_lengths(self.ends)
         longer = length[i] >= length[j]
         ref, other = np.where(longer, i, j), np.where(longer, j, i)
         c, u = self.centre[ref], self.direction[ref]
-        p0, p1 = self.ends[other, :2], self.ends[other, 2:]
-        near = np.maximum(np.abs(cross(u, p0 - c)), np.abs(cross(u, p1 - c))) <= cfg.merge_distance
-        t0, t1 = along(p0, c, u), along(p1, c, u)
-        r0, r1 = along(self.ends[ref, :2], c, u), along(self.ends[ref, 2:], c, u)
+        other_ends, ref_ends = self.ends[other], self.ends[ref]
+        # the other line's end points and the reference line's, relative to the reference line
+        rel = np.stack([other_ends[:, :2], other_ends[:, 2:], ref_ends[:, :2], ref_ends[:, 2:]]) - c
+        across = np.abs(cross(u, rel[:2]))
+        near = np.maximum(across[0], across[1]) <= cfg.merge_distance
+        t0, t1, r0, r1 = np.einsum("...i,...i->...", rel, u)
         gap = np.maximum(np.minimum(t0, t1), np.minimum(r0, r1)) - np.minimum(np.maximum(t0, t1), np.maximum(r0, r1))
         ok = near & (gap <= cfg.merge_gap)
         return i[ok], j[ok]
@@ -136,7 +138,9 @@ class LineStore:
     def _merge(self, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Merge the connected components of the pairs; return old -> new index and the merged mask."""
         root = _components(len(self), i, j)
-        labels, inverse = np.unique(root, return_inverse=True)
+        is_root = root == np.arange(len(root))  # a component's root is its lowest index
+        labels = is_root.nonzero()[0]
+        inverse = np.cumsum(is_root)[root] - 1
         moments = np.zeros((len(labels), MOMENTS))
         np.add.at(moments, inverse, self.moments)
         centre, direction, _ = fit_moments(moments)
@@ -148,7 +152,8 @@ class LineStore:
         np.minimum.at(lo, lab, t)
         np.maximum.at(hi, lab, t)
         self.moments, self.centre, self.direction = moments, centre, direction
-        self.ends = np.column_stack([centre + direction * lo[:, None], centre + direction * hi[:, None]])
+        self.ends = np.empty((len(labels), 4))
+        self.ends[:, :2], self.ends[:, 2:] = centre + direction * lo[:, None], centre + direction * hi[:, None]
         merged = np.bincount(inverse, minlength=len(labels)) > 1
         return inverse, merged
 
@@ -175,11 +180,12 @@ def _components(n: int, i: np.ndarray, j: np.ndarray) -> np.ndarray:
             a = parent[a]
         return a
 
-    for a, b in zip(i.tolist(), j.tolist()):
+    i, j = i.tolist(), j.tolist()
+    for a, b in zip(i, j):
         ra, rb = find(a), find(b)
         if ra != rb:
             parent[max(ra, rb)] = min(ra, rb)
     root = np.arange(n)
-    touched = np.unique(np.concatenate([i, j]))
-    root[touched] = [find(a) for a in touched.tolist()]
+    touched = list(set(i).union(j))
+    root[touched] = [find(a) for a in touched]
     return root
