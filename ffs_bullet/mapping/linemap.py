@@ -27,7 +27,7 @@ from .config import MappingConfig
 from .extract import extract_segments
 from .fusion import LineStore
 from .view import build_view
-from .visibility import visible
+from .visibility import Sight, visible
 
 RECENT_VIEWS = 8  # free polygons kept to bring cell rasters up to date incrementally
 CELL_SIZES = 4  # cell sizes whose rasters are kept
@@ -112,7 +112,11 @@ class LineMap:
         of L_k (paper eq. 6, Fig. 4). With ``max_distance`` (m), farther targets are False."""
         if max_distance is not None and not max_distance >= 0:
             raise InputError(f"expected a distance >= 0 m, got {max_distance!r}", key="max_distance")
-        return visible(p, targets, self.lines, max_distance)
+        p = np.asarray(p, dtype=float).reshape(2)
+        sight = self._cache.get("sight")
+        if sight is None or not (sight.p == p).all():
+            sight = self._cache["sight"] = Sight(p, self.lines)  # a decision asks from one place
+        return visible(p, targets, self.lines, max_distance, sight)
 
     def detected_cells(self, size: float) -> tuple[np.ndarray, np.ndarray]:
         """Centres (n, 2) in m and ids (n,) int64 (ascending) of the grid cells of side ``size``

@@ -20,25 +20,77 @@ from .geometry import cross
 TWO_PI = 2 * math.pi
 
 
-def visible(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, max_distance: float | None = None) -> np.ndarray:
+def visible(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, max_distance: float | None = None,
+            sight: Sight | None = None) -> np.ndarray:
     """True where the segment from ``p`` (2,) to each of ``targets`` (n, 2) crosses none of
     ``lines`` (k, 4) x0, y0, x1, y1 (m). With ``max_distance`` (m), targets farther than it from
-    ``p`` are reported False and lines farther than it are not considered."""
+    ``p`` are reported False and lines farther than it are not considered. ``sight``, the
+    :class:`Sight` of these lines from ``p``, saves working it out again."""
     p = np.asarray(p, dtype=float).reshape(2)
     targets = np.asarray(targets, dtype=float).reshape(-1, 2)
     rel = targets - p
     out = np.ones(len(targets), dtype=bool)
     if max_distance is not None:
         out &= np.einsum("ij,ij->i", rel, rel) <= max_distance * max_distance
-    lines = np.asarray(lines, dtype=float).reshape(-1, 4)
-    if max_distance is not None and len(lines):
-        lines = lines[point_segment_distances(p, lines)[0] <= max_distance]
     if not len(lines) or not out.any():
         return out
-    line, tgt, offset, e = bearing_pairs(p, np.arctan2(rel[:, 1], rel[:, 0]), lines)
+    sight = sight if sight is not None else Sight(p, lines)
+    among = sight.within(max_distance) if max_distance is not None else None
+    _, tgt, offset, e = sight.pairs(np.arctan2(rel[:, 1], rel[:, 0]), among)
     hidden = np.abs(offset) < np.abs(cross(e, rel[tgt]))
     out[tgt[hidden]] = False
     return out
+
+
+class Sight:
+    """``lines`` (k, 4) in m as seen from ``p`` (2,): the interval of bearings each covers, for
+    :func:`bearing_pairs` and :func:`visible` from one point against many bearings, as often as
+    asked.
+
+    Reading taken: lines whose supporting line passes through ``p`` (|offset| below 1e-9 of
+    their length) are ignored. Seen from ``p`` such a line is edge-on: it covers no bearing and
+    could hide only targets exactly on its extension. And a line through the robot's centre
+    itself can only be a misplaced wall (the robot is never inside one); letting it block would
+    hide everything on its far side (docs/paper-readings.md).
+    """
+
+    def __init__(self, p: np.ndarray, lines: np.ndarray):
+        self.p = np.asarray(p, dtype=float).reshape(2)
+        self.lines = np.asarray(lines, dtype=float).reshape(-1, 4)
+        a, b = self.lines[:, :2] - self.p, self.lines[:, 2:] - self.p
+        self.e = e = b - a
+        self.offset = offset = cross(a, e)  # |offset| / |e| is the distance from p to the line
+        useful = (np.abs(offset) > 1e-9 * np.maximum(np.hypot(e[:, 0], e[:, 1]), 1e-12)).nonzero()[0]
+        a, b = a[useful], b[useful]
+        ang_a = np.mod(np.arctan2(a[:, 1], a[:, 0]), TWO_PI)
+        span = np.mod(np.arctan2(b[:, 1], b[:, 0]) - ang_a, TWO_PI)
+        ccw = span <= math.pi
+        lo = np.where(ccw, ang_a, np.mod(ang_a + span, TWO_PI))
+        hi = lo + np.where(ccw, span, TWO_PI - span)
+        wrap = (hi > TWO_PI).nonzero()[0]  # a line across bearing 0 covers two intervals
+        self._line = np.concatenate([useful, useful[wrap]])
+        self._lo = np.concatenate([lo, np.zeros(len(wrap))])
+        self._hi = np.concatenate([np.minimum(hi, TWO_PI), hi[wrap] - TWO_PI])
+        self._distance = None
+
+    def within(self, distance: float) -> np.ndarray:
+        """Which lines lie within ``distance`` (m) of ``p``."""
+        if self._distance is None:
+            self._distance = point_segment_distances(self.p, self.lines)[0]
+        return self._distance <= distance
+
+    def pairs(self, bearings: np.ndarray, among: np.ndarray | None = None):
+        """Every (line, ray) pair where the ray from ``p`` at ``bearings`` (rad) meets one of the
+        lines (of those ``among`` marks, if given); see :func:`bearing_pairs`."""
+        bear = np.mod(bearings, TWO_PI)
+        order = np.argsort(bear, kind="stable")
+        line, lo, hi = self._line, self._lo, self._hi
+        if among is not None:
+            keep = among[line]
+            line, lo, hi = line[keep], lo[keep], hi[keep]
+        which, pos = _in_intervals(bear[order], lo, hi)
+        line = line[which]
+        return line, order[pos], self.offset[line], self.e[line]
 
 
 def segment_crossings(a: np.ndarray, b: np.ndarray, lines: np.ndarray, merge: float = 0.0) -> np.ndarray:
@@ -125,39 +177,14 @@ def crossing_counts(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, merge
 
 
 def bearing_pairs(p: np.ndarray, bearings: np.ndarray, lines: np.ndarray):
-    """Every (line, ray) pair where the ray from ``p`` at ``bearings`` (rad) meets the line.
+    """Every (line, ray) pair where the ray from ``p`` at ``bearings`` (rad) meets one of
+    ``lines`` (k, 4), edge-on lines left out (see :class:`Sight`).
 
     Returns the line and ray indices, and per pair the line's ``offset`` = cross(a - p, b - a)
     and direction ``e`` = b - a; the ray along unit ``d`` meets the line at distance
     |offset| / |cross(e, d)| (m).
-
-    Reading taken: lines whose supporting line passes through ``p`` (|offset| below 1e-9 of
-    their length) are ignored. Seen from ``p`` such a line is edge-on: it covers no bearing and
-    could hide only targets exactly on its extension. And a line through the robot's centre
-    itself can only be a misplaced wall (the robot is never inside one); letting it block would
-    hide everything on its far side (docs/paper-readings.md).
     """
-    a, b = lines[:, :2] - p, lines[:, 2:] - p
-    e = b - a
-    offset = cross(a, e)  # |offset| / |e| is the distance from p to the line
-    useful = np.flatnonzero(np.abs(offset) > 1e-9 * np.maximum(np.hypot(e[:, 0], e[:, 1]), 1e-12))
-    a, b = a[useful], b[useful]
-    bear = np.mod(bearings, TWO_PI)
-    order = np.argsort(bear, kind="stable")
-    sorted_bear = bear[order]
-    ang_a = np.mod(np.arctan2(a[:, 1], a[:, 0]), TWO_PI)
-    span = np.mod(np.arctan2(b[:, 1], b[:, 0]) - ang_a, TWO_PI)
-    ccw = span <= math.pi
-    lo = np.where(ccw, ang_a, np.mod(ang_a + span, TWO_PI))
-    hi = lo + np.where(ccw, span, TWO_PI - span)
-    line_idx, pos = _in_intervals(sorted_bear, lo, np.minimum(hi, TWO_PI))
-    wrap = np.flatnonzero(hi > TWO_PI)
-    if len(wrap):
-        li2, pos2 = _in_intervals(sorted_bear, np.zeros(len(wrap)), hi[wrap] - TWO_PI)
-        line_idx = np.concatenate([line_idx, wrap[li2]])
-        pos = np.concatenate([pos, pos2])
-    line = useful[line_idx]
-    return line, order[pos], offset[line], e[line]
+    return Sight(p, lines).pairs(bearings)
 
 
 def _in_intervals(sorted_values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
