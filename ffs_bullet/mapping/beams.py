@@ -74,7 +74,7 @@ def clean_beams(scan: LaserScan) -> Beams | None:
     ranges = np.clip(np.where(bad, 0.0, ranges), 0.0, max(max_range, 0.0))
     hit = hit & ~bad
     world = np.mod(angles + yaw, 2 * math.pi)
-    order = np.argsort(world, kind="stable")
+    order = world.argsort(kind="stable")
     world, ranges, hit = world[order], ranges[order], hit[order]
     if len(world) < 3:
         return None
@@ -84,7 +84,7 @@ def clean_beams(scan: LaserScan) -> Beams | None:
         return None
     n = len(world)
     gaps = np.diff(world, append=world[0] + 2 * math.pi)
-    widest = int(np.argmax(gaps))
+    widest = int(gaps.argmax())
     first = (widest + 1) % n
     if first:
         idx = np.arange(first, first + n) % n
@@ -118,7 +118,7 @@ def fill_dropouts(beams: Beams, gap: float) -> Beams:
     if hit.all() or not hit.any():
         return beams
     ranges, new_hit = beams.ranges.copy(), hit.copy()
-    hits = np.flatnonzero(hit)
+    hits = hit.nonzero()[0]
     # each hit with the next one (across the wrap only when the beams close the circle)
     after = np.append(hits[1:], hits[0] + n) if beams.full else hits[1:]
     before = hits[:len(after)]

@@ -81,8 +81,8 @@ class CellGrid:
         if not len(segments):
             return
         count = (segment_lengths(segments) * (2.0 / self.size)).astype(np.int64) + 2
-        seg = np.repeat(segments, count, axis=0)
-        t = (np.arange(len(seg)) - np.repeat(np.cumsum(count) - count, count)) / np.repeat(count - 1, count)
+        seg = segments.repeat(count, axis=0)
+        t = (np.arange(len(seg)) - (count.cumsum() - count).repeat(count)) / (count - 1).repeat(count)
         xy = seg[:, :2] + (seg[:, 2:] - seg[:, :2]) * t[:, None]
         ij = np.floor(xy / self.size).astype(np.int64)
         lo, hi = ij.min(axis=0), ij.max(axis=0)
@@ -120,7 +120,7 @@ class CellGrid:
             return
         si, sj, base = window
         sub = self.mask[si, sj]
-        free = np.flatnonzero(~sub)  # row-major: by i, then j, like the ids
+        free = (~sub).ravel().nonzero()[0]  # row-major: by i, then j, like the ids
         if not len(free):
             return
         ii, jj = np.divmod(free, sub.shape[1])
@@ -131,7 +131,7 @@ class CellGrid:
         sub[ii[inside], jj[inside]] = True
         if self._listed and inside.any():
             new = cell_ids(i[inside], j[inside])
-            at = np.searchsorted(self._ids, new) + np.arange(len(new))  # their places in the merged list
+            at = self._ids.searchsorted(new) + np.arange(len(new))  # their places in the merged list
             old = np.ones(len(self._ids) + len(new), dtype=bool)
             old[at] = False
             ids, merged = np.empty(len(old), dtype=np.int64), np.empty((len(old), 2))
@@ -162,9 +162,9 @@ def cut_segments(segments: np.ndarray, size: float) -> tuple[np.ndarray, np.ndar
     centres (n, 2) and lengths (n,) in m."""
     length = segment_lengths(segments)
     count = np.maximum(np.ceil(length / size - 1e-9), 1).astype(np.int64)
-    seg = np.repeat(np.arange(len(segments)), count)
-    offsets = np.cumsum(count) - count
-    k = np.arange(count.sum()) - np.repeat(offsets, count)
+    seg = np.arange(len(segments)).repeat(count)
+    offsets = count.cumsum() - count
+    k = np.arange(count.sum()) - offsets.repeat(count)
     frac = (k + 0.5) / count[seg]
     a, b = segments[seg, :2], segments[seg, 2:]
     return a + (b - a) * frac[:, None], length[seg] / count[seg]

@@ -35,7 +35,7 @@ def seen_through(beams: Beams, lines: np.ndarray, met, config: MappingConfig):
     along the line from its first end point), sorted by line and start, disjoint, each wider
     than ``merge_gap`` and within the line."""
     line, ray, t, sin = met
-    deep = np.flatnonzero((beams.ranges[ray] - t) * sin > config.see_through_distance)
+    deep = ((beams.ranges[ray] - t) * sin > config.see_through_distance).nonzero()[0]
     deep = deep[beams.hit[ray[deep]] & (sin[deep] >= math.sin(config.break_incidence))]
     if not len(deep):
         return deep, np.empty(0), np.empty(0)
@@ -64,7 +64,7 @@ def seen_through(beams: Beams, lines: np.ndarray, met, config: MappingConfig):
 
 def _member(sorted_keys: np.ndarray, keys: np.ndarray) -> np.ndarray:
     """Whether each of ``keys`` is in ``sorted_keys``."""
-    pos = np.minimum(np.searchsorted(sorted_keys, keys), len(sorted_keys) - 1)
+    pos = np.minimum(sorted_keys.searchsorted(keys), len(sorted_keys) - 1)
     return sorted_keys[pos] == keys
 
 

@@ -106,7 +106,7 @@ def _complement(n_edges: int, edge_id, lo, hi):
     before = np.zeros(len(reach))
     before[1:] = np.where(first[1:], 0.0, reach[:-1])
     gap = lo > before
-    bare = np.flatnonzero(np.bincount(edge_id, minlength=n_edges) == 0)
+    bare = (np.bincount(edge_id, minlength=n_edges) == 0).nonzero()[0]
     tail = last & (reach < 1.0)
     pe = np.concatenate([edge_id[gap], edge_id[tail], bare])
     t0 = np.concatenate([before[gap], reach[tail], np.zeros(len(bare))])
@@ -122,12 +122,12 @@ def _uncovered(edges: np.ndarray, piece_edge, t0, t1, surface: CellGrid):
     a, e = edges[piece_edge, :2], edges[piece_edge, 2:] - edges[piece_edge, :2]
     length = (t1 - t0) * np.hypot(e[:, 0], e[:, 1])
     count = np.maximum(np.ceil(length / (surface.size / 2)), 1).astype(np.int64)
-    piece = np.repeat(np.arange(len(count)), count)
-    k = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    piece = np.arange(len(count)).repeat(count)
+    k = np.arange(count.sum()) - (count.cumsum() - count).repeat(count)
     span = (t1 - t0)[piece] / count[piece]
     lo = np.where(k == 0, t0[piece], t0[piece] + span * k)
     hi = np.where(k == count[piece] - 1, t1[piece], t0[piece] + span * (k + 1))
-    keep = np.flatnonzero(~surface.near_marked(a[piece] + e[piece] * (0.5 * (lo + hi))[:, None]))
+    keep = (~surface.near_marked(a[piece] + e[piece] * (0.5 * (lo + hi))[:, None])).nonzero()[0]
     first = np.ones(len(keep), dtype=bool)
     first[1:] = keep[1:] != keep[:-1] + 1
     first[1:] |= piece[keep[1:]] != piece[keep[:-1]]
@@ -143,15 +143,15 @@ def _long_chains(pieces, piece_edge, t0, t1, ring, min_length) -> np.ndarray:
     r = ring[piece_edge]
     joins = np.zeros(len(pieces), dtype=bool)
     joins[1:] = (r[1:] == r[:-1]) & (piece_edge[1:] == piece_edge[:-1] + 1) & (t0[1:] == 0.0) & (t1[:-1] == 1.0)
-    chain = np.cumsum(~joins) - 1
+    chain = (~joins).cumsum() - 1
     # a chain that reaches the ring's last edge and one that starts at its first edge are one chain
-    ring_first = np.searchsorted(ring, r, side="left")
-    ring_last = np.searchsorted(ring, r, side="right") - 1
+    ring_first = ring.searchsorted(r, side="left")
+    ring_last = ring.searchsorted(r, side="right") - 1
     head = (piece_edge == ring_first) & (t0 == 0.0)
     tail = (piece_edge == ring_last) & (t1 == 1.0)
     label = chain.copy()
-    for h in np.flatnonzero(head & ~joins):
-        t = np.flatnonzero(tail & (r == r[h]))
+    for h in (head & ~joins).nonzero()[0]:
+        t = (tail & (r == r[h])).nonzero()[0]
         if len(t) and chain[t[-1]] != chain[h]:
             label[chain == chain[t[-1]]] = chain[h]
     total = np.bincount(label, weights=segment_lengths(pieces), minlength=chain.max() + 1)

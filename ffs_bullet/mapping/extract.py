@@ -46,7 +46,7 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
 
     ``cyclic`` says that the last beam neighbours the first (a full-circle scan).
     """
-    hits = np.flatnonzero(hit)
+    hits = hit.nonzero()[0]
     if len(hits) < config.min_points:
         return Extraction(np.empty((0, MOMENTS)), np.empty((0, 4)))
     order, c_start, c_stop = _clusters(points, ranges, angles, hits, cyclic, config)
@@ -54,7 +54,7 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
     c_start, c_stop = c_start[big], c_stop[big]
     pts = points[order]
     starts, stops = _split(pts, c_start, c_stop, config.split_distance)
-    by_start = np.argsort(starts, kind="stable")
+    by_start = starts.argsort(kind="stable")
     starts, stops = starts[by_start], stops[by_start]
     shared = starts[1:] == stops[:-1]  # a split point (a corner) belongs to neither fit
     starts[1:] += shared
@@ -63,7 +63,7 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
     starts, stops = starts[keep], stops[keep]
     prefix = prefix_moments(pts)
     centre, direction, _ = fit_moments(prefix[stops + 1] - prefix[starts])
-    cluster = np.searchsorted(c_start, starts, side="right") - 1
+    cluster = c_start.searchsorted(starts, side="right") - 1
     starts, stops = _grow(pts, starts, stops, centre, direction, c_start[cluster], c_stop[cluster],
                           3.0 * config.range_sigma + 1e-3, config.min_points + 1)
     moments = prefix[stops + 1] - prefix[starts]
@@ -97,11 +97,11 @@ def _clusters(points, ranges, angles, hits, cyclic, config):
     if lone.any() and len(hits) - lone.sum() >= 2:
         hits = hits[~lone]
         breaks = _breaks(points, ranges, angles, hits, cyclic, config)
-    first = int(np.argmax(breaks)) if breaks.any() else 0
+    first = int(breaks.argmax()) if breaks.any() else 0
     order = np.concatenate([hits[first:], hits[:first]])
     breaks = np.concatenate([breaks[first:], breaks[:first]])
     breaks[0] = True
-    starts = np.flatnonzero(breaks)
+    starts = breaks.nonzero()[0]
     stops = np.append(starts[1:] - 1, len(order) - 1)
     return order, starts, stops
 
@@ -136,8 +136,8 @@ def _split(pts: np.ndarray, starts: np.ndarray, stops: np.ndarray, threshold: fl
     done_s, done_e = [starts[:0]], [stops[:0]]
     while len(starts):
         n = stops - starts + 1
-        offsets = np.cumsum(n) - n
-        group = np.repeat(np.arange(len(starts)), n)
+        offsets = n.cumsum() - n
+        group = np.arange(len(starts)).repeat(n)
         idx = np.arange(len(group)) + (starts - offsets)[group]
         a = pts[starts]
         chord = pts[stops] - a

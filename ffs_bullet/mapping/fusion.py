@@ -114,7 +114,7 @@ class LineStore:
         """Pairs (i changed, j < i or j unchanged) of lines that describe one wall."""
         cfg = self.config
         idx = changed.nonzero()[0]
-        i = np.repeat(idx, len(self))
+        i = idx.repeat(len(self))
         j = np.broadcast_to(np.arange(len(self)), (len(idx), len(self))).ravel()
         keep = ((j < i) | ~changed[j]) & (np.abs(cross(self.direction[i], self.direction[j]))
                                            <= math.sin(cfg.merge_angle))
@@ -140,7 +140,7 @@ class LineStore:
         root = _components(len(self), i, j)
         is_root = root == np.arange(len(root))  # a component's root is its lowest index
         labels = is_root.nonzero()[0]
-        inverse = np.cumsum(is_root)[root] - 1
+        inverse = is_root.cumsum()[root] - 1
         moments = np.zeros((len(labels), MOMENTS))
         np.add.at(moments, inverse, self.moments)
         centre, direction, _ = fit_moments(moments)
@@ -162,7 +162,7 @@ class LineStore:
         excess = len(self) - self.config.max_lines
         if excess <= 0:
             return where
-        keep = np.sort(np.argsort(-self.moments[:, 0], kind="stable")[: self.config.max_lines])
+        keep = np.sort((-self.moments[:, 0]).argsort(kind="stable")[: self.config.max_lines])
         remap = np.full(len(self), -1)
         remap[keep] = np.arange(len(keep))
         for name in ("moments", "ends", "centre", "direction"):

@@ -19,7 +19,7 @@ def prefix_moments(points: np.ndarray) -> np.ndarray:
     terms = np.empty((len(points), MOMENTS))
     terms[:, 0], terms[:, 1], terms[:, 2], terms[:, 3], terms[:, 4], terms[:, 5] = 1.0, x, y, x * x, x * y, y * y
     out = np.zeros((len(points) + 1, MOMENTS))
-    np.cumsum(terms, axis=0, out=out[1:])
+    terms.cumsum(axis=0, out=out[1:])
     return out
 
 

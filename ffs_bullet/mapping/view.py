@@ -78,7 +78,7 @@ class View:
         rho = np.hypot(rel[:, 0], rel[:, 1])
         theta0 = self.angles[0]
         phi = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - theta0, 2 * math.pi) + theta0
-        k = np.searchsorted(self.angles, phi, side="right") - 1
+        k = self.angles.searchsorted(phi, side="right") - 1
         n = len(self.angles)
         if self.full:
             nxt = (k + 1) % n
@@ -136,19 +136,19 @@ def build_view(beams: Beams, lines: np.ndarray, met, config: MappingConfig) -> V
         drop[[0, -1]] = False
     # a step edge i -> i + 1 becomes two: the nearer range is held to the farther beam's bearing,
     # or to the nearer beam's wall line where that crosses the farther beam first
-    i = np.flatnonzero(step)
+    i = step.nonzero()[0]
     j = nxt[i]
     ahead = r[i] <= r[j]
     extra_key = np.where(ahead, 2 * j, 2 * i + 2)
     near, far = np.where(ahead, i, j), np.where(ahead, j, i)
     extra_angle = beams.angles[far]
     extra_range = np.minimum(r[near], _line_range(beams, lines, line[near], far))
-    keep = np.flatnonzero(~drop)
+    keep = (~drop).nonzero()[0]
     key = np.concatenate([2 * keep + 1, extra_key])
-    order = np.argsort(key, kind="stable")
+    order = key.argsort(kind="stable")
     angles = np.concatenate([beams.angles[keep], extra_angle])[order]
     ranges = np.concatenate([r[keep], extra_range])[order]
-    along = np.flatnonzero(_one_surface(beams, measured, hit | on_line, dropout & ~on_line, i, j, config))
+    along = _one_surface(beams, measured, hit | on_line, dropout & ~on_line, i, j, config).nonzero()[0]
     corner = beams.origin + np.maximum(extra_range[along], MIN_RANGE_M)[:, None] * beams.directions[far[along]]
     vertex = beams.origin + np.maximum(r, MIN_RANGE_M)[:, None] * beams.directions
     m = len(along)
@@ -194,7 +194,7 @@ def _line_range(beams: Beams, lines: np.ndarray, line: np.ndarray, beam: np.ndar
     """Range (m) at which each ``beam`` meets the infinite line ``lines[line]`` ahead of the
     laser; inf where ``line`` is -1 or the line is parallel to or behind the beam."""
     out = np.full(len(beam), np.inf)
-    ok = np.flatnonzero(line >= 0)
+    ok = (line >= 0).nonzero()[0]
     if len(ok):
         seg = lines[line[ok]]
         a, e = seg[:, :2] - beams.origin, seg[:, 2:] - seg[:, :2]

@@ -83,7 +83,7 @@ class Sight:
         """Every (line, ray) pair where the ray from ``p`` at ``bearings`` (rad) meets one of the
         lines (of those ``among`` marks, if given); see :func:`bearing_pairs`."""
         bear = np.mod(bearings, TWO_PI)
-        order = np.argsort(bear, kind="stable")
+        order = bear.argsort(kind="stable")
         line, lo, hi = self._line, self._lo, self._hi
         if among is not None:
             keep = among[line]
@@ -150,8 +150,8 @@ def crossing_counts(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, merge
     extent = np.where(span <= math.pi, span, TWO_PI - span)
     first = np.ceil(lo / width - 0.5).astype(np.int64)  # the sectors whose middle ray it spans
     count = np.maximum(np.floor((lo + extent) / width - 0.5).astype(np.int64) - first + 1, 0)
-    which = np.repeat(np.arange(len(lo)), count)
-    ray_sector = np.repeat(first - (np.cumsum(count) - count), count) + np.arange(count.sum())
+    which = np.arange(len(lo)).repeat(count)
+    ray_sector = (first - (count.cumsum() - count)).repeat(count) + np.arange(count.sum())
     ray = (ray_sector + 0.5) * width
     with np.errstate(divide="ignore", invalid="ignore"):
         at = np.abs(offset[which]) / np.abs(e[which, 0] * np.sin(ray) - e[which, 1] * np.cos(ray))
@@ -167,7 +167,7 @@ def crossing_counts(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, merge
         ray_sector, at = ray_sector[keep], at[keep]
     per = np.bincount(ray_sector, minlength=sectors)
     table = np.full((sectors, max(int(per.max()), 1) if len(per) else 1), np.inf)
-    table[ray_sector, np.arange(len(at)) - np.repeat(np.cumsum(per) - per, per)] = at
+    table[ray_sector, np.arange(len(at)) - (per.cumsum() - per).repeat(per)] = at
     bearing = np.mod(np.arctan2(rel[:, 1], rel[:, 0]), TWO_PI)
     own = np.minimum(np.floor(bearing / width), sectors - 1).astype(np.int64)
     counts = np.zeros(len(targets), dtype=np.int64)
@@ -189,9 +189,9 @@ def bearing_pairs(p: np.ndarray, bearings: np.ndarray, lines: np.ndarray):
 
 def _in_intervals(sorted_values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """All (interval index, position) pairs with lo <= sorted_values[position] <= hi."""
-    first = np.searchsorted(sorted_values, lo, side="left")
-    last = np.searchsorted(sorted_values, hi, side="right")
+    first = sorted_values.searchsorted(lo, side="left")
+    last = sorted_values.searchsorted(hi, side="right")
     count = np.maximum(last - first, 0)
-    which = np.repeat(np.arange(len(lo)), count)
-    starts = np.repeat(first - (np.cumsum(count) - count), count)
+    which = np.arange(len(lo)).repeat(count)
+    starts = (first - (count.cumsum() - count)).repeat(count)
     return which, starts + np.arange(count.sum())

@@ -171,7 +171,7 @@ class FFSController(Controller):
         propagation path, and it would drag P* down and d_hat past the true distance, or bend
         the gradient."""
         d = self.memory.positions - here
-        near = np.flatnonzero(np.einsum("ij,ij->i", d, d) < radius * radius)
+        near = (np.einsum("ij,ij->i", d, d) < radius * radius).nonzero()[0]
         if not self.params.seen_readings:
             return near
         return near[self.map.visible_from(here, self.memory.positions[near])]
@@ -233,11 +233,11 @@ class FFSController(Controller):
         if not len(scores) or not np.isfinite(scores).any():
             self._target = None
             return None
-        best = self._best_with_room(choices, scores) if p.targets_with_room else int(np.argmax(scores))
+        best = self._best_with_room(choices, scores) if p.targets_with_room else int(scores.argmax())
         last = self._target
         if last is not None and last[0] == mode:
             gap = np.hypot(*(choices - last[1]).T)
-            k = int(np.argmin(gap))
+            k = int(gap.argmin())
             if gap[k] <= 2 * p.step_length and np.isfinite(scores[k]) and scores[k] * p.commitment >= scores[best]:
                 best = k
         target = choices[best].copy()
@@ -264,13 +264,13 @@ class FFSController(Controller):
         """Index of the highest-scoring cell of ``choices`` with room for the robot (the best
         overall if none has). Cells are checked in order of their score, ``ROOM_CHECK_BATCH`` at
         a time, so the usual case costs one small distance computation."""
-        order = np.argsort(-scores, kind="stable")
+        order = (-scores).argsort(kind="stable")
         order = order[np.isfinite(scores[order])]
         for start in range(0, len(order), ROOM_CHECK_BATCH):
             batch = order[start:start + ROOM_CHECK_BATCH]
             room = nearest_segment_distance(choices[batch], self.map.lines) >= self.task.robot_radius
             if room.any():
-                return int(batch[np.argmax(room)])
+                return int(batch[room.argmax()])
         return int(order[0])
 
     def _heading_to(self, here: np.ndarray, target: np.ndarray, ids: np.ndarray) -> tuple[float, bool]:
@@ -285,7 +285,7 @@ class FFSController(Controller):
         free = self._cells_with_room(ids)
         if not len(free):
             return straight, False
-        goal = free[int(np.argmin(np.hypot(*((free + 0.5) * size - target).T)))]
+        goal = free[int(np.hypot(*((free + 0.5) * size - target).T).argmin())]
         path = grid_path(free, tuple(np.floor(here / size).astype(int)), tuple(goal))
         if len(path) < 2:
             return straight, False
@@ -327,7 +327,7 @@ class FFSController(Controller):
         seen = self.map.visible_from(here, here + d[near] * short[:, None], max_distance=d_hat)
         new = ids[near][seen]  # ascending, like every id list of the map, and none in D yet
         if len(new):
-            at = np.searchsorted(self.discarded, new)
+            at = self.discarded.searchsorted(new)
             self.discarded = np.insert(self.discarded, at, new)
 
     def _looping(self, here: np.ndarray) -> bool:
@@ -361,7 +361,7 @@ def in_sorted(values: np.ndarray, sorted_array: np.ndarray) -> np.ndarray:
     cheaper than np.isin's sort for the discarded set)."""
     if not len(sorted_array):
         return np.zeros(len(values), dtype=bool)
-    at = np.minimum(np.searchsorted(sorted_array, values), len(sorted_array) - 1)
+    at = np.minimum(sorted_array.searchsorted(values), len(sorted_array) - 1)
     return sorted_array[at] == values
 
 

@@ -82,5 +82,5 @@ def motion_target(cells: np.ndarray, origin: np.ndarray, g: np.ndarray, tau_g: f
     score = target_scores(cells, origin, g, tau_g, min_distance, floor)
     if not len(score):
         return -1
-    i = int(np.argmax(score))
+    i = int(score.argmax())
     return i if math.isfinite(score[i]) else -1

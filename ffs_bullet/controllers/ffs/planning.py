@@ -34,7 +34,7 @@ def grid_path(free_ij: np.ndarray, start_ij: tuple[int, int], goal_ij: tuple[int
     frontier = np.array([s])
     while len(frontier) and parent[g] < 0:
         nb = (frontier[:, None] + offsets[None, :]).ravel()
-        src = np.repeat(frontier, len(offsets))
+        src = frontier.repeat(len(offsets))
         ok = free[nb] & (parent[nb] < 0)
         nb, first = np.unique(nb[ok], return_index=True)
         parent[nb] = src[ok][first]
