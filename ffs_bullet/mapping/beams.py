@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..observation import LaserScan
-from .geometry import cross
+from .geometry import columns, cross
 from .visibility import bearing_pairs
 
 
@@ -71,19 +71,19 @@ def clean_beams(scan: LaserScan) -> Beams | None:
     keep = np.isfinite(angles)
     angles, ranges, hit = angles[keep], ranges[keep], hit[keep]
     bad = ~np.isfinite(ranges)
-    ranges = np.clip(np.where(bad, 0.0, ranges), 0.0, max(max_range, 0.0))
+    ranges = np.minimum(np.maximum(np.where(bad, 0.0, ranges), 0.0), max(max_range, 0.0))
     hit = hit & ~bad
     world = np.mod(angles + yaw, 2 * math.pi)
     order = world.argsort(kind="stable")
     world, ranges, hit = world[order], ranges[order], hit[order]
     if len(world) < 3:
         return None
-    distinct = np.concatenate(([True], np.diff(world) > 1e-9))
+    distinct = np.concatenate(([True], world[1:] - world[:-1] > 1e-9))
     world, ranges, hit = world[distinct], ranges[distinct], hit[distinct]
     if len(world) < 3:
         return None
     n = len(world)
-    gaps = np.diff(world, append=world[0] + 2 * math.pi)
+    gaps = np.concatenate([world[1:], [world[0] + 2 * math.pi]]) - world
     widest = int(gaps.argmax())
     first = (widest + 1) % n
     if first:
@@ -93,7 +93,7 @@ def clean_beams(scan: LaserScan) -> Beams | None:
     full = bool(gaps[widest] < math.pi and gaps[widest] <= 2.5 * (2 * math.pi / n))
     step = 2 * math.pi / n if full else (world[-1] - world[0]) / (n - 1)
     origin = np.array([x, y])
-    directions = np.column_stack([np.cos(world), np.sin(world)])
+    directions = columns(np.cos(world), np.sin(world))
     return Beams(origin=origin, angles=world, ranges=ranges, hit=hit, max_range=max_range, full=full, step=step,
                  directions=directions, points=origin + ranges[:, None] * directions)
 
@@ -120,7 +120,7 @@ def fill_dropouts(beams: Beams, gap: float) -> Beams:
     ranges, new_hit = beams.ranges.copy(), hit.copy()
     hits = hit.nonzero()[0]
     # each hit with the next one (across the wrap only when the beams close the circle)
-    after = np.append(hits[1:], hits[0] + n) if beams.full else hits[1:]
+    after = np.concatenate([hits[1:], [hits[0] + n]]) if beams.full else hits[1:]
     before = hits[:len(after)]
     gaps = beams.points[after % n] - beams.points[before]
     short = (after - before - 1 <= DROPOUT_RUN) & (after - before > 1) & (np.hypot(gaps[:, 0], gaps[:, 1]) < gap)

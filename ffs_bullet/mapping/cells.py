@@ -12,7 +12,7 @@ import math
 import numpy as np
 import shapely
 
-from .geometry import segment_lengths
+from .geometry import segment_lengths, trues
 
 _J_OFFSET = 1 << 31
 _J_MASK = (1 << 32) - 1
@@ -27,6 +27,17 @@ def cell_indices(ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Grid indices (i, j) of cell ``ids``."""
     ids = np.asarray(ids, dtype=np.int64)
     return ids >> 32, (ids & _J_MASK) - _J_OFFSET
+
+
+def insert_sorted(ids: np.ndarray, new: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``ids`` (ascending) with ``new`` (ascending, none of them in ``ids``) merged in order;
+    also the places the new ones took in it and a mask of the places the old ones kept."""
+    at = ids.searchsorted(new) + np.arange(len(new))
+    old = trues(len(ids) + len(new))
+    old[at] = False
+    out = np.empty(len(old), dtype=ids.dtype)
+    out[at], out[old] = new, ids
+    return out, at, old
 
 
 def cell_centres(ids: np.ndarray, size: float) -> np.ndarray:
@@ -130,14 +141,10 @@ class CellGrid:
         inside = contains(centres)
         sub[ii[inside], jj[inside]] = True
         if self._listed and inside.any():
-            new = cell_ids(i[inside], j[inside])
-            at = self._ids.searchsorted(new) + np.arange(len(new))  # their places in the merged list
-            old = np.ones(len(self._ids) + len(new), dtype=bool)
-            old[at] = False
-            ids, merged = np.empty(len(old), dtype=np.int64), np.empty((len(old), 2))
-            ids[at], ids[old] = new, self._ids
+            self._ids, at, old = insert_sorted(self._ids, cell_ids(i[inside], j[inside]))
+            merged = np.empty((len(old), 2))
             merged[at], merged[old] = centres[inside], self._centres
-            self._ids, self._centres = ids, merged
+            self._centres = merged
 
     def add_area(self, area) -> None:
         """Mark the cells whose centres lie in a shapely polygonal ``area``."""

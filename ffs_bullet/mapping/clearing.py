@@ -57,8 +57,8 @@ def seen_through(beams: Beams, lines: np.ndarray, met, config: MappingConfig):
     for ok, k in ((has_prev, prev[ray]), (has_next, nxt[ray])):
         mid = 0.5 * (s + _meets(beams, k, a, u))
         mids.append(np.where(ok & np.isfinite(mid), mid, s))
-    lo = np.clip(np.minimum(*mids), 0.0, length)
-    hi = np.clip(np.maximum(*mids), 0.0, length)
+    lo = np.minimum(np.maximum(np.minimum(*mids), 0.0), length)
+    hi = np.minimum(np.maximum(np.maximum(*mids), 0.0), length)
     return _joined(line, lo, hi, config.merge_gap)
 
 

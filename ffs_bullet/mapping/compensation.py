@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .cells import CellGrid
-from .geometry import boundary_edges, cross, segment_lengths
+from .geometry import boundary_edges, cross, dot, rows4, segment_lengths, trues
 
 
 def compensation_lines(area, lines: np.ndarray, explain: float, min_length: float, surface: CellGrid) -> np.ndarray:
@@ -28,7 +28,7 @@ def compensation_lines(area, lines: np.ndarray, explain: float, min_length: floa
     edge_id, lo, hi = _explained(edges, lines, explain)
     piece_edge, t0, t1 = _uncovered(edges, *_complement(len(edges), edge_id, lo, hi), surface)
     a, e = edges[piece_edge, :2], edges[piece_edge, 2:] - edges[piece_edge, :2]
-    pieces = np.column_stack([a + e * t0[:, None], a + e * t1[:, None]])
+    pieces = rows4(a + e * t0[:, None], a + e * t1[:, None])
     keep = _long_chains(pieces, piece_edge, t0, t1, ring, min_length)
     return pieces[keep]
 
@@ -47,13 +47,14 @@ def _explained(edges: np.ndarray, lines: np.ndarray, eps: float):
     rel = a - lines[line_id, :2]
     # the slab of the capsule's side (across the line) and of its length (along it), then its
     # two round caps, each as one array pass over every pair
-    across = np.concatenate([cross(w, rel), np.einsum("ij,ij->i", w, rel)])
-    rate = np.concatenate([cross(w, e), np.einsum("ij,ij->i", w, e)])
-    slab_lo, slab_hi = _linear_interval(across, rate, np.repeat([-eps, 0.0], n),
-                                        np.concatenate([np.full(n, eps), wlen[line_id]]))
+    across = np.concatenate([cross(w, rel), dot(w, rel)])
+    rate = np.concatenate([cross(w, e), dot(w, e)])
+    low, high = np.zeros(2 * n), np.concatenate([np.zeros(n), wlen[line_id]])
+    low[:n], high[:n] = -eps, eps
+    slab_lo, slab_hi = _linear_interval(across, rate, low, high)
     cap_lo, cap_hi = _disc_interval(np.concatenate([rel, a - lines[line_id, 2:]]), np.concatenate([e, e]), eps)
-    c_lo = np.stack([np.maximum(slab_lo[:n], slab_lo[n:]), cap_lo[:n], cap_lo[n:]])
-    c_hi = np.stack([np.minimum(slab_hi[:n], slab_hi[n:]), cap_hi[:n], cap_hi[n:]])
+    c_lo = np.concatenate([np.maximum(slab_lo[:n], slab_lo[n:]), cap_lo]).reshape(3, n)
+    c_hi = np.concatenate([np.minimum(slab_hi[:n], slab_hi[n:]), cap_hi]).reshape(3, n)
     ok = c_lo <= c_hi
     lo = np.maximum(np.where(ok, c_lo, np.inf).min(axis=0), 0.0)
     hi = np.minimum(np.where(ok, c_hi, -np.inf).max(axis=0), 1.0)
@@ -83,9 +84,9 @@ def _linear_interval(f0, f1, low, high):
 
 def _disc_interval(rel, e, eps):
     """Interval of t where |rel + e t| <= eps."""
-    qa = np.einsum("ij,ij->i", e, e)
-    qb = np.einsum("ij,ij->i", e, rel)
-    qc = np.einsum("ij,ij->i", rel, rel) - eps * eps
+    qa = dot(e, e)
+    qb = dot(e, rel)
+    qc = dot(rel, rel) - eps * eps
     disc = qb * qb - qa * qc
     root = np.sqrt(np.maximum(disc, 0.0))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -99,9 +100,9 @@ def _complement(n_edges: int, edge_id, lo, hi):
     order = np.lexsort((lo, edge_id))
     edge_id, lo, hi = edge_id[order], lo[order], hi[order]
     reach = np.maximum.accumulate(hi + 2.0 * edge_id) - 2.0 * edge_id if len(hi) else hi
-    first = np.ones(len(edge_id), dtype=bool)
+    first = trues(len(edge_id))
     first[1:] = edge_id[1:] != edge_id[:-1]
-    last = np.ones(len(edge_id), dtype=bool)
+    last = trues(len(edge_id))
     last[:-1] = first[1:]
     before = np.zeros(len(reach))
     before[1:] = np.where(first[1:], 0.0, reach[:-1])
@@ -110,7 +111,7 @@ def _complement(n_edges: int, edge_id, lo, hi):
     tail = last & (reach < 1.0)
     pe = np.concatenate([edge_id[gap], edge_id[tail], bare])
     t0 = np.concatenate([before[gap], reach[tail], np.zeros(len(bare))])
-    t1 = np.concatenate([lo[gap], np.ones(tail.sum()), np.ones(len(bare))])
+    t1 = np.concatenate([lo[gap], np.ones(tail.sum() + len(bare))])
     order = np.lexsort((t0, pe))
     return pe[order], t0[order], t1[order]
 
@@ -128,10 +129,10 @@ def _uncovered(edges: np.ndarray, piece_edge, t0, t1, surface: CellGrid):
     lo = np.where(k == 0, t0[piece], t0[piece] + span * k)
     hi = np.where(k == count[piece] - 1, t1[piece], t0[piece] + span * (k + 1))
     keep = (~surface.near_marked(a[piece] + e[piece] * (0.5 * (lo + hi))[:, None])).nonzero()[0]
-    first = np.ones(len(keep), dtype=bool)
+    first = trues(len(keep))
     first[1:] = keep[1:] != keep[:-1] + 1
     first[1:] |= piece[keep[1:]] != piece[keep[:-1]]
-    last = np.ones(len(keep), dtype=bool)
+    last = trues(len(keep))
     last[:-1] = first[1:]
     return piece_edge[piece[keep[first]]], lo[keep[first]], hi[keep[last]]
 

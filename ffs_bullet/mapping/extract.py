@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import MappingConfig
-from .geometry import MOMENTS, along, cross, fit_moments, prefix_moments
+from .geometry import MOMENTS, along, cross, fit_moments, prefix_moments, rows4, trues
 
 
 @dataclass(frozen=True)
@@ -70,7 +70,7 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
     centre, direction, residual = fit_moments(moments)
     t0 = along(pts[starts], centre, direction)
     t1 = along(pts[stops], centre, direction)
-    ends = np.column_stack([centre + direction * t0[:, None], centre + direction * t1[:, None]])
+    ends = rows4(centre + direction * t0[:, None], centre + direction * t1[:, None])
     good = (np.abs(t1 - t0) >= config.min_length) & (residual <= config.max_residual ** 2)
     return Extraction(moments[good], ends[good])
 
@@ -79,8 +79,10 @@ def _grow(pts, starts, stops, centre, direction, lo, hi, tol: float, reach: int)
     """Extend each interval over up to ``reach`` neighbouring points of its cluster [lo, hi] that
     lie within ``tol`` (m) of its line (the points a split left near a corner)."""
     sign = np.array([[1], [-1]])  # row 0: onward from the stops, row 1: back from the starts
-    idx = np.stack([stops, starts]) + sign * np.arange(1, reach + 1)[:, None, None]  # (reach, 2, n)
-    inside = sign * (idx - np.stack([hi, lo])) <= 0
+    n = len(starts)
+    # (reach, 2, n): the points after the stops and before the starts
+    idx = np.concatenate([stops, starts]).reshape(2, n) + sign * np.arange(1, reach + 1)[:, None, None]
+    inside = sign * (idx - np.concatenate([hi, lo]).reshape(2, n)) <= 0
     at = np.minimum(np.maximum(idx, 0), len(pts) - 1)
     across = direction[:, 0] * (pts[at, 1] - centre[:, 1]) - direction[:, 1] * (pts[at, 0] - centre[:, 0])
     count = np.cumprod(inside & (np.abs(across) <= tol), axis=0).sum(axis=0)
@@ -93,7 +95,7 @@ def _clusters(points, ranges, angles, hits, cyclic, config):
     A hit cut off from both neighbours (a spurious short range, or a lone far return) is left
     out, so that the neighbours it separated can join."""
     breaks = _breaks(points, ranges, angles, hits, cyclic, config)
-    lone = breaks & np.append(breaks[1:], breaks[0] or not cyclic)
+    lone = breaks & np.concatenate([breaks[1:], [breaks[0] or not cyclic]])
     if lone.any() and len(hits) - lone.sum() >= 2:
         hits = hits[~lone]
         breaks = _breaks(points, ranges, angles, hits, cyclic, config)
@@ -102,7 +104,7 @@ def _clusters(points, ranges, angles, hits, cyclic, config):
     breaks = np.concatenate([breaks[first:], breaks[:first]])
     breaks[0] = True
     starts = breaks.nonzero()[0]
-    stops = np.append(starts[1:] - 1, len(order) - 1)
+    stops = np.concatenate([starts[1:] - 1, [len(order) - 1]])
     return order, starts, stops
 
 
@@ -149,7 +151,7 @@ def _split(pts: np.ndarray, starts: np.ndarray, stops: np.ndarray, threshold: fl
         done_e.append(stops[~split])
         at_worst = (split[group] & (area == worst[group])).nonzero()[0]
         g = group[at_worst]
-        first = np.ones(len(g), dtype=bool)
+        first = trues(len(g))
         first[1:] = g[1:] != g[:-1]
         cut = idx[at_worst[first]]
         starts, stops = np.concatenate([starts[split], cut]), np.concatenate([cut, stops[split]])

@@ -13,6 +13,32 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Dot product of (..., 2) arrays."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+
+
+def columns(*cols: np.ndarray) -> np.ndarray:
+    """The 1-D arrays ``cols`` (equal lengths) as the columns of one (n, len(cols)) array (a
+    cheaper np.column_stack)."""
+    out = np.empty((len(cols[0]), len(cols)))
+    for k, c in enumerate(cols):
+        out[:, k] = c
+    return out
+
+
+def trues(n: int) -> np.ndarray:
+    """A boolean array of ``n`` True (a cheaper np.ones(n, dtype=bool))."""
+    out = np.empty(n, dtype=bool)
+    out.fill(True)
+    return out
+
+
+def rows4(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Segments (n, 4) from their first and second end points ``a``, ``b`` (n, 2) each."""
+    return np.concatenate([a, b], axis=1)
+
+
 def prefix_moments(points: np.ndarray) -> np.ndarray:
     """(m + 1, 6) running sums of the point moments; rows ``e + 1`` minus ``s`` give points s..e."""
     x, y = points[:, 0], points[:, 1]
@@ -45,7 +71,7 @@ def fit_moments(moments: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
 
 def along(points: np.ndarray, centre: np.ndarray, direction: np.ndarray) -> np.ndarray:
     """Signed position (m) of points along lines through ``centre`` with unit ``direction``."""
-    return np.einsum("...i,...i->...", points - centre, direction)
+    return dot(points - centre, direction)
 
 
 def segment_lengths(segments: np.ndarray) -> np.ndarray:
@@ -61,4 +87,4 @@ def boundary_edges(area) -> tuple[np.ndarray, np.ndarray]:
     else:
         coords, ring = shapely.get_coordinates(shapely.get_rings(shapely.get_parts(area)), return_index=True)
     same = ring[1:] == ring[:-1]
-    return np.column_stack([coords[:-1], coords[1:]])[same], ring[:-1][same]
+    return rows4(coords[:-1], coords[1:])[same], ring[:-1][same]

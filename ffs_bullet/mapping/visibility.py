@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ..vectors import point_segment_distances
-from .geometry import cross
+from .geometry import cross, dot, trues
 
 TWO_PI = 2 * math.pi
 
@@ -29,9 +29,9 @@ def visible(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, max_distance:
     p = np.asarray(p, dtype=float).reshape(2)
     targets = np.asarray(targets, dtype=float).reshape(-1, 2)
     rel = targets - p
-    out = np.ones(len(targets), dtype=bool)
+    out = trues(len(targets))
     if max_distance is not None:
-        out &= np.einsum("ij,ij->i", rel, rel) <= max_distance * max_distance
+        out &= dot(rel, rel) <= max_distance * max_distance
     if not len(lines) or not out.any():
         return out
     sight = sight if sight is not None else Sight(p, lines)

@@ -41,6 +41,8 @@ import numpy as np
 
 from ...errors import InputError
 from ...mapping import LineMap, MappingConfig, cell_indices
+from ...mapping.cells import insert_sorted
+from ...mapping.geometry import dot
 from ...motion.paths import heading_along
 from ...observation import Decision, Observation
 from ...vectors import nearest_segment_distance, unit
@@ -171,7 +173,7 @@ class FFSController(Controller):
         propagation path, and it would drag P* down and d_hat past the true distance, or bend
         the gradient."""
         d = self.memory.positions - here
-        near = (np.einsum("ij,ij->i", d, d) < radius * radius).nonzero()[0]
+        near = (dot(d, d) < radius * radius).nonzero()[0]
         if not self.params.seen_readings:
             return near
         return near[self.map.visible_from(here, self.memory.positions[near])]
@@ -319,7 +321,7 @@ class FFSController(Controller):
         if d_hat <= 0 or len(ids) == 0:
             return
         d = centres - here
-        r2 = np.einsum("ij,ij->i", d, d)
+        r2 = dot(d, d)
         near = (r2 < d_hat * d_hat) & ~in_sorted(ids, self.discarded)
         if not near.any():
             return
@@ -327,8 +329,7 @@ class FFSController(Controller):
         seen = self.map.visible_from(here, here + d[near] * short[:, None], max_distance=d_hat)
         new = ids[near][seen]  # ascending, like every id list of the map, and none in D yet
         if len(new):
-            at = self.discarded.searchsorted(new)
-            self.discarded = np.insert(self.discarded, at, new)
+            self.discarded = insert_sorted(self.discarded, new)[0]
 
     def _looping(self, here: np.ndarray) -> bool:
         p = self.params
