@@ -26,10 +26,13 @@ def point_segment_distances(points: np.ndarray, segments: np.ndarray) -> np.ndar
     """Distance (m) from each of ``points`` (n, 2) to each of ``segments`` (k, 4): an (n, k) array."""
     points = np.asarray(points, dtype=float).reshape(-1, 2)
     segments = np.asarray(segments, dtype=float).reshape(-1, 4)
-    a, ab = segments[:, :2], segments[:, 2:] - segments[:, :2]
-    t = np.einsum("nmk,mk->nm", points[:, None, :] - a[None], ab) / np.maximum(np.einsum("mk,mk->m", ab, ab), 1e-12)
-    closest = a[None] + np.clip(t, 0.0, 1.0)[..., None] * ab[None]
-    return np.sqrt(((points[:, None, :] - closest) ** 2).sum(axis=2))
+    px, py = points[:, 0:1], points[:, 1:2]  # x and y columns: no (n, k, 2) arrays
+    ax, ay = segments[:, 0], segments[:, 1]
+    abx, aby = segments[:, 2] - ax, segments[:, 3] - ay
+    t = ((px - ax) * abx + (py - ay) * aby) / np.maximum(abx * abx + aby * aby, 1e-12)
+    t = np.minimum(np.maximum(t, 0.0), 1.0)
+    dx, dy = px - (ax + t * abx), py - (ay + t * aby)
+    return np.sqrt(dx * dx + dy * dy)
 
 
 def nearest_segment_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:

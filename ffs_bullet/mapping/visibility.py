@@ -76,7 +76,7 @@ class Sight:
     def within(self, distance: float) -> np.ndarray:
         """Which lines lie within ``distance`` (m) of ``p``."""
         if self._distance is None:
-            self._distance = point_segment_distances(self.p, self.lines)[0]
+            self._distance = point_segment_distances(self.p[None], self.lines)[0]
         return self._distance <= distance
 
     def pairs(self, bearings: np.ndarray, among: np.ndarray | None = None):

@@ -301,10 +301,11 @@ class FFSController(Controller):
             ij = np.column_stack(cell_indices(ids))
             centres = (ij + 0.5) * size
             # a centre outside every line's bounding box grown by the radius keeps it from all
+            lo, hi = np.minimum(lines[:, :2], lines[:, 2:]) - radius, np.maximum(lines[:, :2], lines[:, 2:]) + radius
+            x, y = centres[:, 0], centres[:, 1]
             near = np.zeros(len(ij), dtype=bool)
-            for box in np.column_stack([np.minimum(lines[:, :2], lines[:, 2:]) - radius,
-                                        np.maximum(lines[:, :2], lines[:, 2:]) + radius]):
-                near |= ((centres >= box[:2]) & (centres <= box[2:])).all(axis=1)
+            for (x0, y0), (x1, y1) in zip(lo.tolist(), hi.tolist()):
+                near |= (x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)
             clear = ~near
             clear[near] = nearest_segment_distance(centres[near], lines) >= radius
             self._room_cells = (self.map.version, ij[clear])
