@@ -63,12 +63,13 @@ def _explained(edges: np.ndarray, lines: np.ndarray, eps: float):
 
 
 def _near_boxes(edges: np.ndarray, lines: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
-    """(edge, line) pairs whose bounding boxes, the lines' grown by ``eps``, overlap."""
-    e_lo, e_hi = np.minimum(edges[:, :2], edges[:, 2:]), np.maximum(edges[:, :2], edges[:, 2:])
-    l_lo, l_hi = np.minimum(lines[:, :2], lines[:, 2:]) - eps, np.maximum(lines[:, :2], lines[:, 2:]) + eps
-    overlap = ((e_lo[:, None, 0] <= l_hi[:, 0]) & (e_hi[:, None, 0] >= l_lo[:, 0])
-               & (e_lo[:, None, 1] <= l_hi[:, 1]) & (e_hi[:, None, 1] >= l_lo[:, 1]))
-    return np.nonzero(overlap)
+    """(edge, line) pairs whose bounding boxes, the lines' grown by ``eps``, overlap, by edge and line."""
+    ex0, ex1 = np.minimum(edges[:, 0], edges[:, 2]), np.maximum(edges[:, 0], edges[:, 2])
+    ey0, ey1 = np.minimum(edges[:, 1], edges[:, 3]), np.maximum(edges[:, 1], edges[:, 3])
+    lx0, lx1 = np.minimum(lines[:, 0], lines[:, 2]) - eps, np.maximum(lines[:, 0], lines[:, 2]) + eps
+    ly0, ly1 = np.minimum(lines[:, 1], lines[:, 3]) - eps, np.maximum(lines[:, 1], lines[:, 3]) + eps
+    overlap = (ex0[:, None] <= lx1) & (ex1[:, None] >= lx0) & (ey0[:, None] <= ly1) & (ey1[:, None] >= ly0)
+    return np.divmod(overlap.ravel().nonzero()[0], len(lines))
 
 
 def _linear_interval(f0, f1, low, high):
