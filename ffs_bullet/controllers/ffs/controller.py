@@ -265,7 +265,17 @@ class FFSController(Controller):
     def _best_with_room(self, choices: np.ndarray, scores: np.ndarray) -> int:
         """Index of the highest-scoring cell of ``choices`` with room for the robot (the best
         overall if none has). Cells are checked in order of their score, ``ROOM_CHECK_BATCH`` at
-        a time, so the usual case costs one small distance computation."""
+        a time, so the usual case costs one small distance computation (and no full sort)."""
+        k = ROOM_CHECK_BATCH
+        if len(scores) > 4 * k:
+            # the first batch of the order below: the k best, ties by index
+            key = np.where(np.isfinite(scores), -scores, np.inf)
+            best = (key <= np.partition(key, k - 1)[k - 1]).nonzero()[0]
+            batch = best[key[best].argsort(kind="stable")][:k]
+            batch = batch[np.isfinite(scores[batch])]
+            room = nearest_segment_distance(choices[batch], self.map.lines) >= self.task.robot_radius
+            if room.any():
+                return int(batch[room.argmax()])
         order = (-scores).argsort(kind="stable")
         order = order[np.isfinite(scores[order])]
         for start in range(0, len(order), ROOM_CHECK_BATCH):
