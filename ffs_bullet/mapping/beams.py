@@ -10,7 +10,7 @@ import numpy as np
 from ..errors import InputError
 from ..observation import LaserScan
 from .geometry import columns, cross
-from .visibility import bearing_pairs
+from .visibility import Sight
 
 
 @dataclass(frozen=True)
@@ -40,13 +40,17 @@ class Beams:
         return np.arange(-1, n - 1) % n, np.arange(1, n + 1) % n
 
 
-def crossings(beams: Beams, lines: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def crossings(beams: Beams, lines: np.ndarray, sight: Sight | None = None
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Every meeting of a beam with one of ``lines`` (k, 4) in m: the line and beam indices, the
-    range (m) along the beam and the sine of the incidence (the angle between beam and line)."""
+    range (m) along the beam and the sine of the incidence (the angle between beam and line).
+    ``sight``, the :class:`~.visibility.Sight` of the lines from the beams' origin, saves working
+    it out again."""
     if not len(lines):
         empty = np.empty(0)
         return empty.astype(np.int64), empty.astype(np.int64), empty, empty
-    line, ray, offset, e = bearing_pairs(beams.origin, beams.angles, lines)
+    sight = sight if sight is not None else Sight(beams.origin, lines)
+    line, ray, offset, e = sight.pairs(beams.angles)
     across = np.abs(cross(e, beams.directions[ray]))
     with np.errstate(divide="ignore", invalid="ignore"):
         return line, ray, np.abs(offset) / across, across / np.hypot(e[:, 0], e[:, 1])

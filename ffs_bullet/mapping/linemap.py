@@ -60,11 +60,13 @@ class LineMap:
         beams = fill_dropouts(beams, self.config.passable_gap)
         ex = extract_segments(beams.points, beams.ranges, beams.angles, beams.hit, beams.full, self.config)
         self._store.add(ex.moments, ex.ends)
-        met = crossings(beams, self._store.ends)
+        sight = Sight(beams.origin, self._store.ends)
+        met = crossings(beams, self._store.ends, sight)
         cuts = seen_through(beams, self._store.ends, met, self.config)
         if len(cuts[0]):
             self._store.cut(*cuts)
-            met = crossings(beams, self._store.ends)
+            sight = Sight(beams.origin, self._store.ends)
+            met = crossings(beams, self._store.ends, sight)
         view = build_view(beams, self._store.ends, met, self.config)
         self._area.add(view)
         if len(self._views) == RECENT_VIEWS and self._views[0][0] > self._marked:
@@ -72,6 +74,7 @@ class LineMap:
         self._version += 1
         self._views.append((self._version, view))
         self._cache.clear()
+        self._cache["sight"] = sight  # the map's lines seen from the scan's origin, where the robot decides next
 
     @property
     def lines(self) -> np.ndarray:

@@ -5,7 +5,8 @@ by bearing, so each line meets only the targets inside its interval (two binary 
 for those a target is hidden when the line crosses its bearing nearer than the target. The
 work is proportional to the number of (line, target behind or in front of it) pairs, not to
 lines x targets. The same pairing finds where laser beams meet the map's lines
-(:mod:`ffs_bullet.mapping.view`).
+(:mod:`ffs_bullet.mapping.view`). A :class:`Sight` keeps the lines' intervals from one point,
+so the several tests of one decision, and the scan's beams from the same place, share them.
 """
 
 from __future__ import annotations
@@ -43,9 +44,8 @@ def visible(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, max_distance:
 
 
 class Sight:
-    """``lines`` (k, 4) in m as seen from ``p`` (2,): the interval of bearings each covers, for
-    :func:`bearing_pairs` and :func:`visible` from one point against many bearings, as often as
-    asked.
+    """``lines`` (k, 4) in m as seen from ``p`` (2,): the interval of bearings each covers, to
+    pair them with the rays from ``p`` at many bearings (:meth:`pairs`), as often as asked.
 
     Reading taken: lines whose supporting line passes through ``p`` (|offset| below 1e-9 of
     their length) are ignored. Seen from ``p`` such a line is edge-on: it covers no bearing and
@@ -81,7 +81,11 @@ class Sight:
 
     def pairs(self, bearings: np.ndarray, among: np.ndarray | None = None):
         """Every (line, ray) pair where the ray from ``p`` at ``bearings`` (rad) meets one of the
-        lines (of those ``among`` marks, if given); see :func:`bearing_pairs`."""
+        lines (of those ``among`` marks, if given), edge-on lines left out.
+
+        Returns the line and ray indices, and per pair the line's ``offset`` = cross(a - p, b - a)
+        and direction ``e`` = b - a; the ray along unit ``d`` meets the line at distance
+        |offset| / |cross(e, d)| (m)."""
         bear = np.mod(bearings, TWO_PI)
         order = bear.argsort(kind="stable")
         line, lo, hi = self._line, self._lo, self._hi
@@ -174,17 +178,6 @@ def crossing_counts(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, merge
     for column in table.T:  # a few columns: the most crossings any sector's ray has
         counts += column[own] < distance
     return counts
-
-
-def bearing_pairs(p: np.ndarray, bearings: np.ndarray, lines: np.ndarray):
-    """Every (line, ray) pair where the ray from ``p`` at ``bearings`` (rad) meets one of
-    ``lines`` (k, 4), edge-on lines left out (see :class:`Sight`).
-
-    Returns the line and ray indices, and per pair the line's ``offset`` = cross(a - p, b - a)
-    and direction ``e`` = b - a; the ray along unit ``d`` meets the line at distance
-    |offset| / |cross(e, d)| (m).
-    """
-    return Sight(p, lines).pairs(bearings)
 
 
 def _in_intervals(sorted_values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
