@@ -37,7 +37,9 @@ class Beams:
     def neighbours(self) -> tuple[np.ndarray, np.ndarray]:
         """Index of each beam's predecessor and successor in angle (wrapping around)."""
         n = len(self.angles)
-        return np.arange(-1, n - 1) % n, np.arange(1, n + 1) % n
+        prev, nxt = np.arange(-1, n - 1), np.arange(1, n + 1)
+        prev[0], nxt[-1] = n - 1, 0
+        return prev, nxt
 
 
 def crossings(beams: Beams, lines: np.ndarray, sight: Sight | None = None

@@ -58,6 +58,14 @@ class View:
         return self.ranges[:, None] * np.column_stack([np.cos(self.angles), np.sin(self.angles)])
 
     @cached_property
+    def _edges(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per vertex k, for the edge from it to the next (wrapping around): cross(next, this)
+        and next - this, of their :attr:`_offsets`."""
+        this = self._offsets
+        following = np.concatenate([this[1:], this[:1]])
+        return cross(following, this), following - this
+
+    @cached_property
     def vertices(self) -> np.ndarray:
         xy = self.origin + self._offsets
         xy = xy if self.full else np.vstack([self.origin, xy])
@@ -78,19 +86,14 @@ class View:
         rho = np.hypot(rel[:, 0], rel[:, 1])
         theta0 = self.angles[0]
         phi = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - theta0, 2 * math.pi) + theta0
-        k = self.angles.searchsorted(phi, side="right") - 1
-        n = len(self.angles)
-        if self.full:
-            nxt = (k + 1) % n
-            inside = np.ones(len(points), dtype=bool)
-        else:
-            inside = phi <= self.angles[-1]
-            k = np.minimum(k, n - 2)
-            nxt = k + 1
-        a, b = self._offsets[k], self._offsets[nxt]
+        k = self.angles.searchsorted(phi, side="right") - 1  # phi >= angles[0], so k >= 0
+        if not self.full:
+            k = np.minimum(k, len(self.angles) - 2)
+        turn, step = self._edges
         with np.errstate(divide="ignore", invalid="ignore"):
-            edge = cross(b, a) * rho / cross(b - a, rel)
-        return inside & ((rho == 0) | (rho < edge))
+            edge = turn[k] * rho / cross(step[k], rel)
+        inside = (rho == 0) | (rho < edge)
+        return inside if self.full else inside & (phi <= self.angles[-1])
 
 
 def build_view(beams: Beams, lines: np.ndarray, met, config: MappingConfig) -> View:
