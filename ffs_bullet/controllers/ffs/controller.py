@@ -153,13 +153,13 @@ class FFSController(Controller):
         g_hat = unit(self.memory.gradient(p.eta2, among=places))
         d_hat = distance_lower_bound(p_star, cal.p0_dbm, cal.d0, p.eps_hat)
         centres, ids = self.map.detected_cells(p.cell_size)
-        self._discard(here, centres, ids, d_hat)
-        decision = self._force_step(here, centres, ids, d_hat, g_hat)
+        in_d = self._discard(here, centres, ids, d_hat)
+        decision = self._force_step(here, centres[~in_d], ids, d_hat, g_hat)
         if decision is None and p.restart and len(self.discarded):
             self.discarded = np.empty(0, dtype=np.int64)  # nothing left: forget D and search again
             self._given_up.clear()
             self.restarts += 1
-            decision = self._force_step(here, centres, ids, d_hat, g_hat)
+            decision = self._force_step(here, centres, ids, d_hat, g_hat)  # every cell a candidate again
         if decision is None:
             return Decision(heading=obs.pose[2], step_length=0.0, mode="all-discarded", done=True,
                             reason="all_discarded", info={"d_hat": d_hat})
@@ -178,7 +178,7 @@ class FFSController(Controller):
             return near
         return near[self.map.visible_from(here, self.memory.positions[near])]
 
-    def _force_step(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float,
+    def _force_step(self, here: np.ndarray, candidate: np.ndarray, ids: np.ndarray, d_hat: float,
                     g_hat: np.ndarray) -> Decision | None:
         """Steps 3-5 of the module docstring: forces, motion target, heading; None when neither a
         candidate cell nor a frontier is left. With C empty, ``frontier_targets`` picks the target
@@ -192,7 +192,6 @@ class FFSController(Controller):
         compensation line hides lies at least d_hat away (eq. 3), so a nearby pocket the laser has
         not seen into cannot outweigh the open frontiers beyond d_hat."""
         p = self.params
-        candidate = centres[~in_sorted(ids, self.discarded)]
         b_centres, b_lengths = self.map.compensation_cells(p.cell_size)
         f_c = attraction(candidate, (p.cell_size / p.zeta_cell) ** 2, here, g_hat, p.zeta_C, p.tau_C, p.cell_size)
         b_min_distance = max(p.cell_size, d_hat) if p.compensation_floor_d_hat else p.cell_size
@@ -321,26 +320,29 @@ class FFSController(Controller):
             self._room_cells = (self.map.version, ij[clear])
         return self._room_cells[1]
 
-    def _discard(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float) -> None:
-        """Eqs. (5)-(6): add the cells within d_hat (m) that the robot sees to D.
+    def _discard(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float) -> np.ndarray:
+        """Eqs. (5)-(6): add the cells within d_hat (m) that the robot sees to D; return which of
+        the cells ``ids`` are in D.
 
         Reading taken: a cell is seen when its side nearest the robot is, i.e. the line of sight
         is tested to the point half a cell short of the centre. A cell that a mapped wall cuts
         (its centre between the fitted line and the laser's hits, where a grid not aligned with
         the walls puts centres) would otherwise never be seen and stay a candidate for good,
         one the robot cannot reach either."""
+        in_d = in_sorted(ids, self.discarded)
         if d_hat <= 0 or len(ids) == 0:
-            return
+            return in_d
         d = centres - here
         r2 = dot(d, d)
-        near = (r2 < d_hat * d_hat) & ~in_sorted(ids, self.discarded)
-        if not near.any():
-            return
+        near = ((r2 < d_hat * d_hat) & ~in_d).nonzero()[0]
+        if not len(near):
+            return in_d
         short = np.maximum(0.0, 1.0 - 0.5 * self.params.cell_size / np.sqrt(r2[near]))
-        seen = self.map.visible_from(here, here + d[near] * short[:, None], max_distance=d_hat)
-        new = ids[near][seen]  # ascending, like every id list of the map, and none in D yet
-        if len(new):
-            self.discarded = insert_sorted(self.discarded, new)[0]
+        seen = near[self.map.visible_from(here, here + d[near] * short[:, None], max_distance=d_hat)]
+        if len(seen):
+            self.discarded = insert_sorted(self.discarded, ids[seen])[0]  # ascending, none in D yet
+            in_d[seen] = True
+        return in_d
 
     def _looping(self, here: np.ndarray) -> bool:
         p = self.params
