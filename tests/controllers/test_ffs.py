@@ -203,3 +203,26 @@ def test_the_target_is_the_best_cell_with_room_even_beyond_the_first_batch():
     assert ffs._best_with_room(choices, scores) == n - 8
     ffs.map = SimpleNamespace(lines=np.array([[-1.0, 0.0, 100.0, 0.0], [-1.0, 1.05, 100.0, 1.05]]))
     assert ffs._best_with_room(choices, scores) == 0  # no cell has room: the best overall
+
+
+def test_the_target_with_room_among_many_tied_cells_is_the_one_a_full_sort_gives():
+    from types import SimpleNamespace
+
+    ffs = fresh()
+    rng = np.random.default_rng(4)
+    n = 600
+    choices = rng.uniform(0.0, 10.0, (n, 2))
+    scores = rng.choice([0.5, 1.0, 2.0, -np.inf], n, p=[0.5, 0.3, 0.1, 0.1])  # many ties
+    lines = rng.uniform(0.0, 10.0, (30, 4))
+    ffs.map = SimpleNamespace(lines=lines)
+    order = [k for k in np.argsort(-scores, kind="stable") if np.isfinite(scores[k])]  # best first, ties by index
+    dist = np.array([min(np.hypot(*(choices[k] - closest(choices[k], s))) for s in lines) for k in range(n)])
+    expected = next((k for k in order if dist[k] >= ffs.task.robot_radius), order[0])
+    assert ffs._best_with_room(choices, scores) == expected
+
+
+def closest(p, segment):
+    """The point of ``segment`` (4,) nearest ``p`` (2,)."""
+    a, b = segment[:2], segment[2:]
+    t = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+    return a + t * (b - a)

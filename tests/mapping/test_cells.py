@@ -92,3 +92,31 @@ def test_results_are_read_only_and_sizes_are_checked(room):
     for bad in (0.0, -0.2, float("nan"), "0.2", True):
         with pytest.raises(InputError, match="size"):
             m.detected_cells(bad)
+
+
+def test_the_listed_cells_follow_the_raster_as_areas_are_added():
+    """The ids and centres a grid keeps as cells are marked equal a listing of its raster."""
+    from ffs_bullet.mapping.cells import CellGrid
+
+    rng = np.random.default_rng(5)
+    grid = CellGrid(0.2)
+    for _ in range(8):
+        c, r = rng.uniform(-5, 5, 2), rng.uniform(0.3, 3.0)
+        grid.add((c[0] - r, c[1] - r, c[0] + r, c[1] + r), lambda xy, c=c, r=r: np.hypot(*(xy - c).T) < r)
+        centres, ids = grid.cells()
+        ii, jj = np.nonzero(grid.mask)
+        i, j = ii + grid.i0, jj + grid.j0
+        assert np.array_equal(ids, cell_ids(i, j))
+        assert np.array_equal(centres, np.column_stack([(i + 0.5) * 0.2, (j + 0.5) * 0.2]))
+    assert len(ids) > 100
+
+
+def test_insert_sorted_merges_in_order():
+    from ffs_bullet.mapping.cells import insert_sorted
+
+    rng = np.random.default_rng(6)
+    ids = np.unique(rng.integers(0, 1000, 300))
+    new = np.setdiff1d(np.unique(rng.integers(-10, 1010, 100)), ids)
+    merged, at, old = insert_sorted(ids, new)
+    assert np.array_equal(merged, np.union1d(ids, new))
+    assert np.array_equal(merged[at], new) and np.array_equal(merged[old], ids)
