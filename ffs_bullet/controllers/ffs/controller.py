@@ -309,12 +309,15 @@ class FFSController(Controller):
             size, radius, lines = self.params.cell_size, self.task.robot_radius, self.map.lines
             ij = np.column_stack(cell_indices(ids))
             centres = (ij + 0.5) * size
-            # a centre outside every line's bounding box grown by the radius keeps it from all
+            # a centre outside every line's bounding box grown by the radius keeps it from all; the
+            # centres run by x (ids ascend by i), so a box's x range is a slice of them
             lo, hi = np.minimum(lines[:, :2], lines[:, 2:]) - radius, np.maximum(lines[:, :2], lines[:, 2:]) + radius
             x, y = centres[:, 0], centres[:, 1]
+            first, last = x.searchsorted(lo[:, 0], side="left"), x.searchsorted(hi[:, 0], side="right")
             near = np.zeros(len(ij), dtype=bool)
-            for (x0, y0), (x1, y1) in zip(lo.tolist(), hi.tolist()):
-                near |= (x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)
+            for a, b, y0, y1 in zip(first.tolist(), last.tolist(), lo[:, 1].tolist(), hi[:, 1].tolist()):
+                if a < b:
+                    near[a:b] |= (y[a:b] >= y0) & (y[a:b] <= y1)
             clear = ~near
             clear[near] = nearest_segment_distance(centres[near], lines) >= radius
             self._room_cells = (self.map.version, ij[clear])

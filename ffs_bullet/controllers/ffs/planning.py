@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...mapping.geometry import trues
+
 _STEPS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)])
 
 
@@ -36,9 +38,13 @@ def grid_path(free_ij: np.ndarray, start_ij: tuple[int, int], goal_ij: tuple[int
         nb = (frontier[:, None] + offsets[None, :]).ravel()
         src = frontier.repeat(len(offsets))
         ok = free[nb] & (parent[nb] < 0)
-        nb, first = np.unique(nb[ok], return_index=True)
-        parent[nb] = src[ok][first]
-        frontier = nb
+        nb, src = nb[ok], src[ok]
+        order = nb.argsort(kind="stable")  # each new cell's parent: the first frontier cell to reach it
+        nb, src = nb[order], src[order]
+        first = trues(len(nb))
+        first[1:] = nb[1:] != nb[:-1]
+        frontier = nb[first]
+        parent[frontier] = src[first]
     if parent[g] < 0:
         return np.empty((0, 2), dtype=int)
     chain = [g]
