@@ -7,7 +7,10 @@ this process) and compares the decisions with the stored ones (heading, step, ta
 info, to 1e-9). A change that leaves FFS's decisions the same replays with 0 differences.
 
     python scripts/ffs_decisions.py capture FILE [--world steinman6] [--sources A,B,C] [--seeds 1,2,3]
-    python scripts/ffs_decisions.py replay FILE [--repeat 3] [--profile]
+    python scripts/ffs_decisions.py replay FILE [--repeat 3] [--parts | --profile]
+
+``--parts`` adds the CPU time of each part of a decision (ms per decision and share, nested
+parts indented); ``--profile`` prints cProfile's cumulative listing.
 """
 
 from __future__ import annotations
@@ -61,6 +64,48 @@ def capture(path: str, world: str, sources, seeds, controller: str) -> None:
     print(f"{sum(len(t['decisions']) for t in trials)} decisions of {len(trials)} trials stored in {path}")
 
 
+FFS = "ffs_bullet.controllers.ffs.controller:FFSController"
+#: (label, owner, attributes, depth): the parts of a decision that ``--parts`` times.
+PARTS = (
+    ("line map update (`LineMap.update`)", "ffs_bullet.mapping.linemap:LineMap", "update", 0),
+    ("segment extraction (`extract_segments`)", "ffs_bullet.mapping.linemap", "extract_segments", 1),
+    ("line fusion (`LineStore.add`)", "ffs_bullet.mapping.fusion:LineStore", "add", 1),
+    ("S_k polygon union (`DetectedArea.add`, shapely)", "ffs_bullet.mapping.area:DetectedArea", "add", 1),
+    ("free polygon (`build_view`)", "ffs_bullet.mapping.linemap", "build_view", 1),
+    ("beam cleaning (`clean_beams`, `fill_dropouts`)", "ffs_bullet.mapping.linemap", "clean_beams fill_dropouts", 1),
+    ("beams meeting lines (`crossings`, `seen_through`)", "ffs_bullet.mapping.linemap", "crossings seen_through", 1),
+    ("detected cells (`LineMap.detected_cells`)", "ffs_bullet.mapping.linemap:LineMap", "detected_cells", 0),
+    ("discarded area (`_discard`)", FFS, "_discard", 0),
+    ("readings in sight (`_places_around`)", FFS, "_places_around", 0),
+    ("force step (`_force_step`)", FFS, "_force_step", 0),
+    ("B_k and its pieces (`compensation_cells`)", "ffs_bullet.mapping.linemap:LineMap", "compensation_cells", 1),
+    ("motion target (`_choose_target`)", FFS, "_choose_target", 1),
+    ("heading: line of sight, planned path (`_heading_to`)", FFS, "_heading_to", 1),
+)
+
+
+def _time_parts(totals: dict) -> None:
+    """Wrap every part of :data:`PARTS` with a timer adding its CPU time to ``totals[label]``."""
+    import importlib
+
+    def timed(inner, label):
+        def wrapper(*args, **kwargs):
+            t0 = time.process_time()
+            try:
+                return inner(*args, **kwargs)
+            finally:
+                totals[label] += time.process_time() - t0
+        return wrapper
+
+    for label, where, names, _ in PARTS:
+        module, _, cls = where.partition(":")
+        owner = importlib.import_module(module)
+        owner = getattr(owner, cls) if cls else owner
+        totals[label] = 0.0
+        for name in names.split():
+            setattr(owner, name, timed(getattr(owner, name), label))
+
+
 def _differences(a, b, tol: float = 1e-9) -> list[str]:
     out = []
     for name in ("heading", "step_length", "target", "mode", "done", "reason"):
@@ -80,15 +125,19 @@ def _differences(a, b, tol: float = 1e-9) -> list[str]:
     return out
 
 
-def replay(path: str, repeat: int, profile: bool) -> None:
+def replay(path: str, repeat: int, profile: bool, parts: bool = False) -> None:
     with open(path, "rb") as f:
         stored = pickle.load(f)
     cls = controller_class(stored["controller"])
     times: list[float] = []  # per decision, the least over the repeats
+    spent = 0.0  # over all repeats
     differ = maps_differ = 0
     runs = []
     for trial in stored["trials"]:
         runs.append((trial, [pickle.loads(o) for o in trial["observations"]]))
+    totals: dict = {}
+    if parts:
+        _time_parts(totals)
     profiler = None
     if profile:
         import cProfile
@@ -106,6 +155,7 @@ def replay(path: str, repeat: int, profile: bool) -> None:
                 t0 = time.process_time()
                 got = ctl.decide(obs)
                 dt = time.process_time() - t0
+                spent += dt
                 if profiler is not None:
                     profiler.disable()
                 if r == 0:
@@ -129,6 +179,13 @@ def replay(path: str, repeat: int, profile: bool) -> None:
     print(f"{n} decisions, {differ} differ, {maps_differ} with maps not bit for bit alike; CPU ms per decision: "
           f"median {1000 * statistics.median(times):.3f}, mean {1000 * statistics.fmean(times):.3f}, "
           f"total {sum(times):.2f} s")
+    if parts:
+        decisions = max(1, repeat) * n
+        print("| part | CPU ms per decision (mean) | share |\n|---|---:|---:|")
+        for label, _, _, depth in PARTS:
+            print(f"| {'- ' * depth}{label} | {1000 * totals[label] / decisions:.2f} | "
+                  f"{100 * totals[label] / spent:.0f} % |")
+        print(f"| **a decision** | {1000 * spent / decisions:.2f} | |")
     if profiler is not None:
         import pstats
         pstats.Stats(profiler).sort_stats("cumulative").print_stats(45)
@@ -146,13 +203,14 @@ def main() -> None:
     r = sub.add_parser("replay")
     r.add_argument("file")
     r.add_argument("--repeat", type=int, default=1)
+    r.add_argument("--parts", action="store_true")
     r.add_argument("--profile", action="store_true")
     args = parser.parse_args()
     if args.command == "capture":
         capture(args.file, args.world, args.sources.split(","), [int(s) for s in args.seeds.split(",")],
                 args.controller)
     else:
-        replay(args.file, args.repeat, args.profile)
+        replay(args.file, args.repeat, args.profile, args.parts)
 
 
 if __name__ == "__main__":
