@@ -12,7 +12,7 @@ import math
 import numpy as np
 import shapely
 
-from .geometry import segment_lengths, trues
+from .geometry import columns, segment_lengths, trues
 
 _J_OFFSET = 1 << 31
 _J_MASK = (1 << 32) - 1
@@ -136,8 +136,7 @@ class CellGrid:
             return
         ii, jj = np.divmod(free, sub.shape[1])
         i, j = ii + base[0], jj + base[1]
-        centres = np.empty((len(free), 2))
-        centres[:, 0], centres[:, 1] = (i + 0.5) * self.size, (j + 0.5) * self.size
+        centres = columns((i + 0.5) * self.size, (j + 0.5) * self.size)
         inside = contains(centres)
         sub[ii[inside], jj[inside]] = True
         if self._listed and inside.any():
@@ -158,7 +157,7 @@ class CellGrid:
         if not self._listed:
             ii, jj = np.nonzero(self.mask)
             i, j = ii + self.i0, jj + self.j0
-            self._centres = np.column_stack([(i + 0.5) * self.size, (j + 0.5) * self.size])
+            self._centres = columns((i + 0.5) * self.size, (j + 0.5) * self.size)
             self._ids = cell_ids(i, j)
             self._listed = True
         return self._centres.copy(), self._ids.copy()

@@ -63,10 +63,7 @@ def fit_moments(moments: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
     theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
     half = 0.5 * (sxx + syy)
     residual = np.maximum(half - np.hypot(0.5 * (sxx - syy), sxy), 0.0)
-    centre, direction = np.empty((len(n), 2)), np.empty((len(n), 2))
-    centre[:, 0], centre[:, 1] = cx, cy
-    direction[:, 0], direction[:, 1] = np.cos(theta), np.sin(theta)
-    return centre, direction, residual
+    return columns(cx, cy), columns(np.cos(theta), np.sin(theta)), residual
 
 
 def along(points: np.ndarray, centre: np.ndarray, direction: np.ndarray) -> np.ndarray:

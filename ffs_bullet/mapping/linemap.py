@@ -7,7 +7,8 @@ saw off the lines mark a raster of cells (``surface_cell`` m, as large as the ex
 whatever the number of scans) that explains S_k's boundary there, so that B_k is only where
 the view ended in the open. B_k, the cells of S_k and the cells of B_k are derived on demand
 and cached until the next update; the cells of S_k and the surface raster are kept
-incrementally, since both only grow.
+incrementally, since both only grow, and the lines as seen from the scan's origin (a
+:class:`~.visibility.Sight`) serve the line-of-sight tests of the decision taken there.
 """
 
 from __future__ import annotations
