@@ -9,8 +9,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..observation import LaserScan
-from .geometry import cross
-from .visibility import bearing_pairs
+from .geometry import columns, cross
+from .visibility import Sight
 
 
 @dataclass(frozen=True)
@@ -37,16 +37,22 @@ class Beams:
     def neighbours(self) -> tuple[np.ndarray, np.ndarray]:
         """Index of each beam's predecessor and successor in angle (wrapping around)."""
         n = len(self.angles)
-        return np.arange(-1, n - 1) % n, np.arange(1, n + 1) % n
+        prev, nxt = np.arange(-1, n - 1), np.arange(1, n + 1)
+        prev[0], nxt[-1] = n - 1, 0
+        return prev, nxt
 
 
-def crossings(beams: Beams, lines: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def crossings(beams: Beams, lines: np.ndarray, sight: Sight | None = None
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Every meeting of a beam with one of ``lines`` (k, 4) in m: the line and beam indices, the
-    range (m) along the beam and the sine of the incidence (the angle between beam and line)."""
+    range (m) along the beam and the sine of the incidence (the angle between beam and line).
+    ``sight``, the :class:`~.visibility.Sight` of the lines from the beams' origin, saves working
+    it out again."""
     if not len(lines):
         empty = np.empty(0)
         return empty.astype(np.int64), empty.astype(np.int64), empty, empty
-    line, ray, offset, e = bearing_pairs(beams.origin, beams.angles, lines)
+    sight = sight if sight is not None else Sight(beams.origin, lines)
+    line, ray, offset, e = sight.pairs(beams.angles)
     across = np.abs(cross(e, beams.directions[ray]))
     with np.errstate(divide="ignore", invalid="ignore"):
         return line, ray, np.abs(offset) / across, across / np.hypot(e[:, 0], e[:, 1])
@@ -71,20 +77,20 @@ def clean_beams(scan: LaserScan) -> Beams | None:
     keep = np.isfinite(angles)
     angles, ranges, hit = angles[keep], ranges[keep], hit[keep]
     bad = ~np.isfinite(ranges)
-    ranges = np.clip(np.where(bad, 0.0, ranges), 0.0, max(max_range, 0.0))
+    ranges = np.minimum(np.maximum(np.where(bad, 0.0, ranges), 0.0), max(max_range, 0.0))
     hit = hit & ~bad
     world = np.mod(angles + yaw, 2 * math.pi)
-    order = np.argsort(world, kind="stable")
+    order = world.argsort(kind="stable")
     world, ranges, hit = world[order], ranges[order], hit[order]
     if len(world) < 3:
         return None
-    distinct = np.concatenate(([True], np.diff(world) > 1e-9))
+    distinct = np.concatenate(([True], world[1:] - world[:-1] > 1e-9))
     world, ranges, hit = world[distinct], ranges[distinct], hit[distinct]
     if len(world) < 3:
         return None
     n = len(world)
-    gaps = np.diff(world, append=world[0] + 2 * math.pi)
-    widest = int(np.argmax(gaps))
+    gaps = np.concatenate([world[1:], [world[0] + 2 * math.pi]]) - world
+    widest = int(gaps.argmax())
     first = (widest + 1) % n
     if first:
         idx = np.arange(first, first + n) % n
@@ -93,7 +99,7 @@ def clean_beams(scan: LaserScan) -> Beams | None:
     full = bool(gaps[widest] < math.pi and gaps[widest] <= 2.5 * (2 * math.pi / n))
     step = 2 * math.pi / n if full else (world[-1] - world[0]) / (n - 1)
     origin = np.array([x, y])
-    directions = np.column_stack([np.cos(world), np.sin(world)])
+    directions = columns(np.cos(world), np.sin(world))
     return Beams(origin=origin, angles=world, ranges=ranges, hit=hit, max_range=max_range, full=full, step=step,
                  directions=directions, points=origin + ranges[:, None] * directions)
 
@@ -118,9 +124,9 @@ def fill_dropouts(beams: Beams, gap: float) -> Beams:
     if hit.all() or not hit.any():
         return beams
     ranges, new_hit = beams.ranges.copy(), hit.copy()
-    hits = np.flatnonzero(hit)
+    hits = hit.nonzero()[0]
     # each hit with the next one (across the wrap only when the beams close the circle)
-    after = np.append(hits[1:], hits[0] + n) if beams.full else hits[1:]
+    after = np.concatenate([hits[1:], [hits[0] + n]]) if beams.full else hits[1:]
     before = hits[:len(after)]
     gaps = beams.points[after % n] - beams.points[before]
     short = (after - before - 1 <= DROPOUT_RUN) & (after - before > 1) & (np.hypot(gaps[:, 0], gaps[:, 1]) < gap)

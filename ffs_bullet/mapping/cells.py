@@ -12,7 +12,7 @@ import math
 import numpy as np
 import shapely
 
-from .geometry import segment_lengths
+from .geometry import columns, segment_lengths, trues
 
 _J_OFFSET = 1 << 31
 _J_MASK = (1 << 32) - 1
@@ -29,6 +29,17 @@ def cell_indices(ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return ids >> 32, (ids & _J_MASK) - _J_OFFSET
 
 
+def insert_sorted(ids: np.ndarray, new: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``ids`` (ascending) with ``new`` (ascending, none of them in ``ids``) merged in order;
+    also the places the new ones took in it and a mask of the places the old ones kept."""
+    at = ids.searchsorted(new) + np.arange(len(new))
+    old = trues(len(ids) + len(new))
+    old[at] = False
+    out = np.empty(len(old), dtype=ids.dtype)
+    out[at], out[old] = new, ids
+    return out, at, old
+
+
 def cell_centres(ids: np.ndarray, size: float) -> np.ndarray:
     """Centres (n, 2) in m of the cells ``ids`` of side ``size`` (m)."""
     i, j = cell_indices(ids)
@@ -43,6 +54,10 @@ class CellGrid:
         self.size = float(size)
         self.mask = np.zeros((0, 0), dtype=bool)
         self.i0 = self.j0 = 0
+        # the marked cells' ids (ascending) and centres, kept up to date by :meth:`add`
+        self._ids = np.empty(0, dtype=np.int64)
+        self._centres = np.empty((0, 2))
+        self._listed = True
 
     def _window(self, bounds) -> tuple[slice, slice, np.ndarray] | None:
         """Index ranges of the cells whose centres lie in ``bounds`` (the raster grown to hold them)."""
@@ -77,13 +92,14 @@ class CellGrid:
         if not len(segments):
             return
         count = (segment_lengths(segments) * (2.0 / self.size)).astype(np.int64) + 2
-        seg = np.repeat(segments, count, axis=0)
-        t = (np.arange(len(seg)) - np.repeat(np.cumsum(count) - count, count)) / np.repeat(count - 1, count)
+        seg = segments.repeat(count, axis=0)
+        t = (np.arange(len(seg)) - (count.cumsum() - count).repeat(count)) / (count - 1).repeat(count)
         xy = seg[:, :2] + (seg[:, 2:] - seg[:, :2]) * t[:, None]
         ij = np.floor(xy / self.size).astype(np.int64)
         lo, hi = ij.min(axis=0), ij.max(axis=0)
         self._grow(int(lo[0]), int(hi[0]), int(lo[1]), int(hi[1]))
         self.mask[ij[:, 0] - self.i0, ij[:, 1] - self.j0] = True
+        self._listed = False
 
     def near_marked(self, points: np.ndarray) -> np.ndarray:
         """Whether each of ``points`` (n, 2) in m has a marked cell among those of the corners of
@@ -93,10 +109,19 @@ class CellGrid:
         if not ni:
             return np.zeros(len(points), dtype=bool)
         q = 0.45 * self.size
-        corner = np.floor((points[:, None, :] + np.array([[-q, -q], [-q, q], [q, -q], [q, q]])) / self.size)
-        i = np.clip(corner[..., 0].astype(np.int64) - self.i0, 0, ni - 1)  # the raster's rim is never marked
-        j = np.clip(corner[..., 1].astype(np.int64) - self.j0, 0, nj - 1)
-        return self.mask[i, j].any(axis=1)
+        # rows: x - q, x + q, y - q, y + q, turned into the corners' raster indices (the raster's
+        # rim is never marked, so clipping onto it changes nothing)
+        c = np.empty((4, len(points)))
+        c[:2], c[2:] = points[:, 0], points[:, 1]
+        c += np.array([[-q], [q], [-q], [q]])
+        c /= self.size
+        idx = np.floor(c, out=c).astype(np.int64)
+        idx -= np.array([[self.i0], [self.i0], [self.j0], [self.j0]])
+        np.maximum(idx, 0, out=idx)
+        np.minimum(idx, np.array([[ni - 1], [ni - 1], [nj - 1], [nj - 1]]), out=idx)
+        flat = self.mask.ravel()
+        lo, hi = idx[0] * nj, idx[1] * nj
+        return flat[lo + idx[2]] | flat[lo + idx[3]] | flat[hi + idx[2]] | flat[hi + idx[3]]
 
     def add(self, bounds, contains) -> None:
         """Mark the cells inside ``bounds`` whose centres ``contains`` ((n, 2) -> bool (n,)) accepts;
@@ -106,12 +131,19 @@ class CellGrid:
             return
         si, sj, base = window
         sub = self.mask[si, sj]
-        ii, jj = np.nonzero(~sub)
-        if not len(ii):
+        free = (~sub).ravel().nonzero()[0]  # row-major: by i, then j, like the ids
+        if not len(free):
             return
-        centres = np.column_stack([(ii + base[0] + 0.5) * self.size, (jj + base[1] + 0.5) * self.size])
+        ii, jj = np.divmod(free, sub.shape[1])
+        i, j = ii + base[0], jj + base[1]
+        centres = columns((i + 0.5) * self.size, (j + 0.5) * self.size)
         inside = contains(centres)
         sub[ii[inside], jj[inside]] = True
+        if self._listed and inside.any():
+            self._ids, at, old = insert_sorted(self._ids, cell_ids(i[inside], j[inside]))
+            merged = np.empty((len(old), 2))
+            merged[at], merged[old] = centres[inside], self._centres
+            self._centres = merged
 
     def add_area(self, area) -> None:
         """Mark the cells whose centres lie in a shapely polygonal ``area``."""
@@ -122,10 +154,13 @@ class CellGrid:
 
     def cells(self) -> tuple[np.ndarray, np.ndarray]:
         """Centres (n, 2) in m and ids (n,) of the marked cells, ids ascending."""
-        ii, jj = np.nonzero(self.mask)
-        i, j = ii + self.i0, jj + self.j0
-        centres = np.column_stack([(i + 0.5) * self.size, (j + 0.5) * self.size])
-        return centres, cell_ids(i, j)
+        if not self._listed:
+            ii, jj = np.nonzero(self.mask)
+            i, j = ii + self.i0, jj + self.j0
+            self._centres = columns((i + 0.5) * self.size, (j + 0.5) * self.size)
+            self._ids = cell_ids(i, j)
+            self._listed = True
+        return self._centres.copy(), self._ids.copy()
 
 
 def cut_segments(segments: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:
@@ -133,9 +168,9 @@ def cut_segments(segments: np.ndarray, size: float) -> tuple[np.ndarray, np.ndar
     centres (n, 2) and lengths (n,) in m."""
     length = segment_lengths(segments)
     count = np.maximum(np.ceil(length / size - 1e-9), 1).astype(np.int64)
-    seg = np.repeat(np.arange(len(segments)), count)
-    offsets = np.cumsum(count) - count
-    k = np.arange(count.sum()) - np.repeat(offsets, count)
+    seg = np.arange(len(segments)).repeat(count)
+    offsets = count.cumsum() - count
+    k = np.arange(count.sum()) - offsets.repeat(count)
     frac = (k + 0.5) / count[seg]
     a, b = segments[seg, :2], segments[seg, 2:]
     return a + (b - a) * frac[:, None], length[seg] / count[seg]

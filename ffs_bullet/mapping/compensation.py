@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .cells import CellGrid
-from .geometry import boundary_edges, cross, segment_lengths
+from .geometry import boundary_edges, cross, dot, rows4, segment_lengths, trues
 
 
 def compensation_lines(area, lines: np.ndarray, explain: float, min_length: float, surface: CellGrid) -> np.ndarray:
@@ -28,7 +28,7 @@ def compensation_lines(area, lines: np.ndarray, explain: float, min_length: floa
     edge_id, lo, hi = _explained(edges, lines, explain)
     piece_edge, t0, t1 = _uncovered(edges, *_complement(len(edges), edge_id, lo, hi), surface)
     a, e = edges[piece_edge, :2], edges[piece_edge, 2:] - edges[piece_edge, :2]
-    pieces = np.column_stack([a + e * t0[:, None], a + e * t1[:, None]])
+    pieces = rows4(a + e * t0[:, None], a + e * t1[:, None])
     keep = _long_chains(pieces, piece_edge, t0, t1, ring, min_length)
     return pieces[keep]
 
@@ -38,37 +38,38 @@ def _explained(edges: np.ndarray, lines: np.ndarray, eps: float):
     if not len(lines):
         return np.empty(0, dtype=np.int64), np.empty(0), np.empty(0)
     edge_id, line_id = _near_boxes(edges, lines, eps)
+    n = len(edge_id)
     a = edges[edge_id, :2]
-    e = edges[edge_id, 2:] - a
-    q0, q1 = lines[line_id, :2], lines[line_id, 2:]
-    w = q1 - q0
+    e = (edges[:, 2:] - edges[:, :2])[edge_id]
+    w = lines[:, 2:] - lines[:, :2]
     wlen = np.maximum(np.hypot(w[:, 0], w[:, 1]), 1e-12)
-    w = w / wlen[:, None]
-    rel = a - q0
-    side_lo, side_hi = _linear_interval(cross(w, rel), cross(w, e), -eps, eps)
-    run_lo, run_hi = _linear_interval(np.einsum("ij,ij->i", w, rel), np.einsum("ij,ij->i", w, e), 0.0, wlen)
-    rect_lo, rect_hi = np.maximum(side_lo, run_lo), np.minimum(side_hi, run_hi)
-    cap0_lo, cap0_hi = _disc_interval(rel, e, eps)
-    cap1_lo, cap1_hi = _disc_interval(a - q1, e, eps)
-    lo = np.full(len(edge_id), np.inf)
-    hi = np.full(len(edge_id), -np.inf)
-    for c_lo, c_hi in ((rect_lo, rect_hi), (cap0_lo, cap0_hi), (cap1_lo, cap1_hi)):
-        ok = c_lo <= c_hi
-        lo = np.where(ok, np.minimum(lo, c_lo), lo)
-        hi = np.where(ok, np.maximum(hi, c_hi), hi)
-    lo, hi = np.maximum(lo, 0.0), np.minimum(hi, 1.0)
+    w = (w / wlen[:, None])[line_id]
+    rel = a - lines[line_id, :2]
+    # the slab of the capsule's side (across the line) and of its length (along it), then its
+    # two round caps, each as one array pass over every pair
+    across = np.concatenate([cross(w, rel), dot(w, rel)])
+    rate = np.concatenate([cross(w, e), dot(w, e)])
+    low, high = np.zeros(2 * n), np.concatenate([np.zeros(n), wlen[line_id]])
+    low[:n], high[:n] = -eps, eps
+    slab_lo, slab_hi = _linear_interval(across, rate, low, high)
+    cap_lo, cap_hi = _disc_interval(np.concatenate([rel, a - lines[line_id, 2:]]), np.concatenate([e, e]), eps)
+    c_lo = np.concatenate([np.maximum(slab_lo[:n], slab_lo[n:]), cap_lo]).reshape(3, n)
+    c_hi = np.concatenate([np.minimum(slab_hi[:n], slab_hi[n:]), cap_hi]).reshape(3, n)
+    ok = c_lo <= c_hi
+    lo = np.maximum(np.where(ok, c_lo, np.inf).min(axis=0), 0.0)
+    hi = np.minimum(np.where(ok, c_hi, -np.inf).max(axis=0), 1.0)
     ok = lo < hi
     return edge_id[ok], lo[ok], hi[ok]
 
 
 def _near_boxes(edges: np.ndarray, lines: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
-    """(edge, line) pairs whose bounding boxes, the lines' grown by ``eps``, overlap."""
+    """(edge, line) pairs whose bounding boxes, the lines' grown by ``eps``, overlap, by edge and line."""
     ex0, ex1 = np.minimum(edges[:, 0], edges[:, 2]), np.maximum(edges[:, 0], edges[:, 2])
     ey0, ey1 = np.minimum(edges[:, 1], edges[:, 3]), np.maximum(edges[:, 1], edges[:, 3])
     lx0, lx1 = np.minimum(lines[:, 0], lines[:, 2]) - eps, np.maximum(lines[:, 0], lines[:, 2]) + eps
     ly0, ly1 = np.minimum(lines[:, 1], lines[:, 3]) - eps, np.maximum(lines[:, 1], lines[:, 3]) + eps
     overlap = (ex0[:, None] <= lx1) & (ex1[:, None] >= lx0) & (ey0[:, None] <= ly1) & (ey1[:, None] >= ly0)
-    return np.nonzero(overlap)
+    return np.divmod(overlap.ravel().nonzero()[0], len(lines))
 
 
 def _linear_interval(f0, f1, low, high):
@@ -76,18 +77,17 @@ def _linear_interval(f0, f1, low, high):
     flat = np.abs(f1) < 1e-12
     with np.errstate(divide="ignore", invalid="ignore"):
         ta, tb = (low - f0) / f1, (high - f0) / f1
-    lo, hi = np.minimum(ta, tb), np.maximum(ta, tb)
     inside = (f0 >= low) & (f0 <= high)
-    lo = np.where(flat, np.where(inside, -np.inf, np.inf), lo)
-    hi = np.where(flat, np.where(inside, np.inf, -np.inf), hi)
+    lo = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(ta, tb))
+    hi = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(ta, tb))
     return lo, hi
 
 
 def _disc_interval(rel, e, eps):
     """Interval of t where |rel + e t| <= eps."""
-    qa = np.einsum("ij,ij->i", e, e)
-    qb = np.einsum("ij,ij->i", e, rel)
-    qc = np.einsum("ij,ij->i", rel, rel) - eps * eps
+    qa = dot(e, e)
+    qb = dot(e, rel)
+    qc = dot(rel, rel) - eps * eps
     disc = qb * qb - qa * qc
     root = np.sqrt(np.maximum(disc, 0.0))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -101,18 +101,18 @@ def _complement(n_edges: int, edge_id, lo, hi):
     order = np.lexsort((lo, edge_id))
     edge_id, lo, hi = edge_id[order], lo[order], hi[order]
     reach = np.maximum.accumulate(hi + 2.0 * edge_id) - 2.0 * edge_id if len(hi) else hi
-    first = np.ones(len(edge_id), dtype=bool)
+    first = trues(len(edge_id))
     first[1:] = edge_id[1:] != edge_id[:-1]
-    last = np.ones(len(edge_id), dtype=bool)
+    last = trues(len(edge_id))
     last[:-1] = first[1:]
     before = np.zeros(len(reach))
     before[1:] = np.where(first[1:], 0.0, reach[:-1])
     gap = lo > before
-    bare = np.flatnonzero(np.bincount(edge_id, minlength=n_edges) == 0)
+    bare = (np.bincount(edge_id, minlength=n_edges) == 0).nonzero()[0]
     tail = last & (reach < 1.0)
     pe = np.concatenate([edge_id[gap], edge_id[tail], bare])
     t0 = np.concatenate([before[gap], reach[tail], np.zeros(len(bare))])
-    t1 = np.concatenate([lo[gap], np.ones(tail.sum()), np.ones(len(bare))])
+    t1 = np.concatenate([lo[gap], np.ones(tail.sum() + len(bare))])
     order = np.lexsort((t0, pe))
     return pe[order], t0[order], t1[order]
 
@@ -124,16 +124,16 @@ def _uncovered(edges: np.ndarray, piece_edge, t0, t1, surface: CellGrid):
     a, e = edges[piece_edge, :2], edges[piece_edge, 2:] - edges[piece_edge, :2]
     length = (t1 - t0) * np.hypot(e[:, 0], e[:, 1])
     count = np.maximum(np.ceil(length / (surface.size / 2)), 1).astype(np.int64)
-    piece = np.repeat(np.arange(len(count)), count)
-    k = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    piece = np.arange(len(count)).repeat(count)
+    k = np.arange(count.sum()) - (count.cumsum() - count).repeat(count)
     span = (t1 - t0)[piece] / count[piece]
     lo = np.where(k == 0, t0[piece], t0[piece] + span * k)
     hi = np.where(k == count[piece] - 1, t1[piece], t0[piece] + span * (k + 1))
-    keep = np.flatnonzero(~surface.near_marked(a[piece] + e[piece] * (0.5 * (lo + hi))[:, None]))
-    first = np.ones(len(keep), dtype=bool)
+    keep = (~surface.near_marked(a[piece] + e[piece] * (0.5 * (lo + hi))[:, None])).nonzero()[0]
+    first = trues(len(keep))
     first[1:] = keep[1:] != keep[:-1] + 1
     first[1:] |= piece[keep[1:]] != piece[keep[:-1]]
-    last = np.ones(len(keep), dtype=bool)
+    last = trues(len(keep))
     last[:-1] = first[1:]
     return piece_edge[piece[keep[first]]], lo[keep[first]], hi[keep[last]]
 
@@ -145,15 +145,15 @@ def _long_chains(pieces, piece_edge, t0, t1, ring, min_length) -> np.ndarray:
     r = ring[piece_edge]
     joins = np.zeros(len(pieces), dtype=bool)
     joins[1:] = (r[1:] == r[:-1]) & (piece_edge[1:] == piece_edge[:-1] + 1) & (t0[1:] == 0.0) & (t1[:-1] == 1.0)
-    chain = np.cumsum(~joins) - 1
+    chain = (~joins).cumsum() - 1
     # a chain that reaches the ring's last edge and one that starts at its first edge are one chain
-    ring_first = np.searchsorted(ring, r, side="left")
-    ring_last = np.searchsorted(ring, r, side="right") - 1
+    ring_first = ring.searchsorted(r, side="left")
+    ring_last = ring.searchsorted(r, side="right") - 1
     head = (piece_edge == ring_first) & (t0 == 0.0)
     tail = (piece_edge == ring_last) & (t1 == 1.0)
     label = chain.copy()
-    for h in np.flatnonzero(head & ~joins):
-        t = np.flatnonzero(tail & (r == r[h]))
+    for h in (head & ~joins).nonzero()[0]:
+        t = (tail & (r == r[h])).nonzero()[0]
         if len(t) and chain[t[-1]] != chain[h]:
             label[chain == chain[t[-1]]] = chain[h]
     total = np.bincount(label, weights=segment_lengths(pieces), minlength=chain.max() + 1)

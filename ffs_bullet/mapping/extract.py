@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import MappingConfig
-from .geometry import MOMENTS, along, cross, fit_moments, prefix_moments
+from .geometry import MOMENTS, along, cross, fit_moments, prefix_moments, rows4, trues
 
 
 @dataclass(frozen=True)
@@ -46,7 +46,7 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
 
     ``cyclic`` says that the last beam neighbours the first (a full-circle scan).
     """
-    hits = np.flatnonzero(hit)
+    hits = hit.nonzero()[0]
     if len(hits) < config.min_points:
         return Extraction(np.empty((0, MOMENTS)), np.empty((0, 4)))
     order, c_start, c_stop = _clusters(points, ranges, angles, hits, cyclic, config)
@@ -54,7 +54,7 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
     c_start, c_stop = c_start[big], c_stop[big]
     pts = points[order]
     starts, stops = _split(pts, c_start, c_stop, config.split_distance)
-    by_start = np.argsort(starts, kind="stable")
+    by_start = starts.argsort(kind="stable")
     starts, stops = starts[by_start], stops[by_start]
     shared = starts[1:] == stops[:-1]  # a split point (a corner) belongs to neither fit
     starts[1:] += shared
@@ -63,14 +63,14 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
     starts, stops = starts[keep], stops[keep]
     prefix = prefix_moments(pts)
     centre, direction, _ = fit_moments(prefix[stops + 1] - prefix[starts])
-    cluster = np.searchsorted(c_start, starts, side="right") - 1
+    cluster = c_start.searchsorted(starts, side="right") - 1
     starts, stops = _grow(pts, starts, stops, centre, direction, c_start[cluster], c_stop[cluster],
                           3.0 * config.range_sigma + 1e-3, config.min_points + 1)
     moments = prefix[stops + 1] - prefix[starts]
     centre, direction, residual = fit_moments(moments)
     t0 = along(pts[starts], centre, direction)
     t1 = along(pts[stops], centre, direction)
-    ends = np.column_stack([centre + direction * t0[:, None], centre + direction * t1[:, None]])
+    ends = rows4(centre + direction * t0[:, None], centre + direction * t1[:, None])
     good = (np.abs(t1 - t0) >= config.min_length) & (residual <= config.max_residual ** 2)
     return Extraction(moments[good], ends[good])
 
@@ -78,15 +78,15 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
 def _grow(pts, starts, stops, centre, direction, lo, hi, tol: float, reach: int):
     """Extend each interval over up to ``reach`` neighbouring points of its cluster [lo, hi] that
     lie within ``tol`` (m) of its line (the points a split left near a corner)."""
-    g = np.arange(1, reach + 1)
-    out = []
-    for end, sign, bound in ((stops, 1, hi), (starts, -1, lo)):
-        idx = end[:, None] + sign * g
-        inside = (idx <= bound[:, None]) if sign > 0 else (idx >= bound[:, None])
-        q = pts[np.clip(idx, 0, len(pts) - 1)] - centre[:, None, :]
-        near = inside & (np.abs(cross(direction[:, None, :], q)) <= tol)
-        out.append(np.cumprod(near, axis=1).sum(axis=1))
-    return starts - out[1], stops + out[0]
+    sign = np.array([[1], [-1]])  # row 0: onward from the stops, row 1: back from the starts
+    n = len(starts)
+    # (reach, 2, n): the points after the stops and before the starts
+    idx = np.concatenate([stops, starts]).reshape(2, n) + sign * np.arange(1, reach + 1)[:, None, None]
+    inside = sign * (idx - np.concatenate([hi, lo]).reshape(2, n)) <= 0
+    at = np.minimum(np.maximum(idx, 0), len(pts) - 1)
+    across = direction[:, 0] * (pts[at, 1] - centre[:, 1]) - direction[:, 1] * (pts[at, 0] - centre[:, 0])
+    count = np.cumprod(inside & (np.abs(across) <= tol), axis=0).sum(axis=0)
+    return starts - count[1], stops + count[0]
 
 
 def _clusters(points, ranges, angles, hits, cyclic, config):
@@ -95,16 +95,16 @@ def _clusters(points, ranges, angles, hits, cyclic, config):
     A hit cut off from both neighbours (a spurious short range, or a lone far return) is left
     out, so that the neighbours it separated can join."""
     breaks = _breaks(points, ranges, angles, hits, cyclic, config)
-    lone = breaks & np.append(breaks[1:], breaks[0] or not cyclic)
+    lone = breaks & np.concatenate([breaks[1:], [breaks[0] or not cyclic]])
     if lone.any() and len(hits) - lone.sum() >= 2:
         hits = hits[~lone]
         breaks = _breaks(points, ranges, angles, hits, cyclic, config)
-    first = int(np.argmax(breaks)) if breaks.any() else 0
+    first = int(breaks.argmax()) if breaks.any() else 0
     order = np.concatenate([hits[first:], hits[:first]])
     breaks = np.concatenate([breaks[first:], breaks[:first]])
     breaks[0] = True
-    starts = np.flatnonzero(breaks)
-    stops = np.append(starts[1:] - 1, len(order) - 1)
+    starts = breaks.nonzero()[0]
+    stops = np.concatenate([starts[1:] - 1, [len(order) - 1]])
     return order, starts, stops
 
 
@@ -113,10 +113,12 @@ def _breaks(points, ranges, angles, hits, cyclic, config) -> np.ndarray:
     jump from the previous hit, one the breakpoint rule does not explain or wider than
     ``passable_gap`` (index 0 looks back across the wrap of a full-circle scan)."""
     p = points[hits]
-    gap = np.hypot(*np.diff(p, axis=0).T)
+    step = p[1:] - p[:-1]
+    gap = np.hypot(step[:, 0], step[:, 1])
     breaks = np.empty(len(hits), dtype=bool)
-    limit = np.minimum(jump_limit(ranges[hits[:-1]], np.diff(angles[hits]), config), config.passable_gap)
-    breaks[1:] = (np.diff(hits) > 2) | (gap > limit)
+    a = angles[hits]
+    limit = np.minimum(jump_limit(ranges[hits[:-1]], a[1:] - a[:-1], config), config.passable_gap)
+    breaks[1:] = (hits[1:] - hits[:-1] > 2) | (gap > limit)
     breaks[0] = True
     if cyclic and hits[0] + len(angles) - hits[-1] <= 2:
         wrap = angles[hits[0]] + 2 * np.pi - angles[hits[-1]]
@@ -136,8 +138,8 @@ def _split(pts: np.ndarray, starts: np.ndarray, stops: np.ndarray, threshold: fl
     done_s, done_e = [starts[:0]], [stops[:0]]
     while len(starts):
         n = stops - starts + 1
-        offsets = np.cumsum(n) - n
-        group = np.repeat(np.arange(len(starts)), n)
+        offsets = n.cumsum() - n
+        group = np.arange(len(starts)).repeat(n)
         idx = np.arange(len(group)) + (starts - offsets)[group]
         a = pts[starts]
         chord = pts[stops] - a
@@ -147,9 +149,9 @@ def _split(pts: np.ndarray, starts: np.ndarray, stops: np.ndarray, threshold: fl
         split = (worst > threshold * np.hypot(chord[:, 0], chord[:, 1])) & (n >= 3)
         done_s.append(starts[~split])
         done_e.append(stops[~split])
-        at_worst = np.flatnonzero(split[group] & (area == worst[group]))
+        at_worst = (split[group] & (area == worst[group])).nonzero()[0]
         g = group[at_worst]
-        first = np.ones(len(g), dtype=bool)
+        first = trues(len(g))
         first[1:] = g[1:] != g[:-1]
         cut = idx[at_worst[first]]
         starts, stops = np.concatenate([starts[split], cut]), np.concatenate([cut, stops[split]])

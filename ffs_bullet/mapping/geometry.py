@@ -13,12 +13,39 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Dot product of (..., 2) arrays."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+
+
+def columns(*cols: np.ndarray) -> np.ndarray:
+    """The 1-D arrays ``cols`` (equal lengths) as the columns of one (n, len(cols)) array (a
+    cheaper np.column_stack)."""
+    out = np.empty((len(cols[0]), len(cols)))
+    for k, c in enumerate(cols):
+        out[:, k] = c
+    return out
+
+
+def trues(n: int) -> np.ndarray:
+    """A boolean array of ``n`` True (a cheaper np.ones(n, dtype=bool))."""
+    out = np.empty(n, dtype=bool)
+    out.fill(True)
+    return out
+
+
+def rows4(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Segments (n, 4) from their first and second end points ``a``, ``b`` (n, 2) each."""
+    return np.concatenate([a, b], axis=1)
+
+
 def prefix_moments(points: np.ndarray) -> np.ndarray:
     """(m + 1, 6) running sums of the point moments; rows ``e + 1`` minus ``s`` give points s..e."""
     x, y = points[:, 0], points[:, 1]
-    terms = np.column_stack([np.ones_like(x), x, y, x * x, x * y, y * y])
+    terms = np.empty((len(points), MOMENTS))
+    terms[:, 0], terms[:, 1], terms[:, 2], terms[:, 3], terms[:, 4], terms[:, 5] = 1.0, x, y, x * x, x * y, y * y
     out = np.zeros((len(points) + 1, MOMENTS))
-    np.cumsum(terms, axis=0, out=out[1:])
+    terms.cumsum(axis=0, out=out[1:])
     return out
 
 
@@ -36,12 +63,12 @@ def fit_moments(moments: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
     theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
     half = 0.5 * (sxx + syy)
     residual = np.maximum(half - np.hypot(0.5 * (sxx - syy), sxy), 0.0)
-    return np.column_stack([cx, cy]), np.column_stack([np.cos(theta), np.sin(theta)]), residual
+    return columns(cx, cy), columns(np.cos(theta), np.sin(theta)), residual
 
 
 def along(points: np.ndarray, centre: np.ndarray, direction: np.ndarray) -> np.ndarray:
     """Signed position (m) of points along lines through ``centre`` with unit ``direction``."""
-    return np.einsum("...i,...i->...", points - centre, direction)
+    return dot(points - centre, direction)
 
 
 def segment_lengths(segments: np.ndarray) -> np.ndarray:
@@ -51,7 +78,10 @@ def segment_lengths(segments: np.ndarray) -> np.ndarray:
 
 def boundary_edges(area) -> tuple[np.ndarray, np.ndarray]:
     """Edges (k, 4) of every ring of a polygonal ``area`` and the ring index of each (ascending)."""
-    rings = shapely.get_rings(shapely.get_parts(area))
-    coords, ring = shapely.get_coordinates(rings, return_index=True)
+    if area.geom_type == "Polygon" and not shapely.get_num_interior_rings(area):
+        coords = shapely.get_coordinates(area)  # one ring: no ring objects to build
+        ring = np.zeros(len(coords), dtype=np.intp)
+    else:
+        coords, ring = shapely.get_coordinates(shapely.get_rings(shapely.get_parts(area)), return_index=True)
     same = ring[1:] == ring[:-1]
-    return np.column_stack([coords[:-1], coords[1:]])[same], ring[:-1][same]
+    return rows4(coords[:-1], coords[1:])[same], ring[:-1][same]

@@ -7,7 +7,8 @@ saw off the lines mark a raster of cells (``surface_cell`` m, as large as the ex
 whatever the number of scans) that explains S_k's boundary there, so that B_k is only where
 the view ended in the open. B_k, the cells of S_k and the cells of B_k are derived on demand
 and cached until the next update; the cells of S_k and the surface raster are kept
-incrementally, since both only grow.
+incrementally, since both only grow, and the lines as seen from the scan's origin (a
+:class:`~.visibility.Sight`) serve the line-of-sight tests of the decision taken there.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from .config import MappingConfig
 from .extract import extract_segments
 from .fusion import LineStore
 from .view import build_view
-from .visibility import visible
+from .visibility import Sight, visible
 
 RECENT_VIEWS = 8  # free polygons kept to bring cell rasters up to date incrementally
 CELL_SIZES = 4  # cell sizes whose rasters are kept
@@ -60,11 +61,13 @@ class LineMap:
         beams = fill_dropouts(beams, self.config.passable_gap)
         ex = extract_segments(beams.points, beams.ranges, beams.angles, beams.hit, beams.full, self.config)
         self._store.add(ex.moments, ex.ends)
-        met = crossings(beams, self._store.ends)
+        sight = Sight(beams.origin, self._store.ends)
+        met = crossings(beams, self._store.ends, sight)
         cuts = seen_through(beams, self._store.ends, met, self.config)
         if len(cuts[0]):
             self._store.cut(*cuts)
-            met = crossings(beams, self._store.ends)
+            sight = Sight(beams.origin, self._store.ends)
+            met = crossings(beams, self._store.ends, sight)
         view = build_view(beams, self._store.ends, met, self.config)
         self._area.add(view)
         if len(self._views) == RECENT_VIEWS and self._views[0][0] > self._marked:
@@ -72,6 +75,7 @@ class LineMap:
         self._version += 1
         self._views.append((self._version, view))
         self._cache.clear()
+        self._cache["sight"] = sight  # the map's lines seen from the scan's origin, where the robot decides next
 
     @property
     def lines(self) -> np.ndarray:
@@ -112,7 +116,11 @@ class LineMap:
         of L_k (paper eq. 6, Fig. 4). With ``max_distance`` (m), farther targets are False."""
         if max_distance is not None and not max_distance >= 0:
             raise InputError(f"expected a distance >= 0 m, got {max_distance!r}", key="max_distance")
-        return visible(p, targets, self.lines, max_distance)
+        p = np.asarray(p, dtype=float).reshape(2)
+        sight = self._cache.get("sight")
+        if sight is None or not (sight.p == p).all():
+            sight = self._cache["sight"] = Sight(p, self.lines)  # a decision asks from one place
+        return visible(p, targets, self.lines, max_distance, sight)
 
     def detected_cells(self, size: float) -> tuple[np.ndarray, np.ndarray]:
         """Centres (n, 2) in m and ids (n,) int64 (ascending) of the grid cells of side ``size``

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from shapely.geometry import Polygon
@@ -51,10 +52,25 @@ class View:
     full: bool
     surface: np.ndarray
 
-    @property
+    @cached_property
+    def _offsets(self) -> np.ndarray:
+        """The vertices at ``angles`` relative to ``origin`` (m)."""
+        return self.ranges[:, None] * np.column_stack([np.cos(self.angles), np.sin(self.angles)])
+
+    @cached_property
+    def _edges(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per vertex k, for the edge from it to the next (wrapping around): cross(next, this)
+        and next - this, of their :attr:`_offsets`."""
+        this = self._offsets
+        following = np.concatenate([this[1:], this[:1]])
+        return cross(following, this), following - this
+
+    @cached_property
     def vertices(self) -> np.ndarray:
-        xy = self.origin + self.ranges[:, None] * np.column_stack([np.cos(self.angles), np.sin(self.angles)])
-        return xy if self.full else np.vstack([self.origin, xy])
+        xy = self.origin + self._offsets
+        xy = xy if self.full else np.vstack([self.origin, xy])
+        xy.flags.writeable = False
+        return xy
 
     def polygon(self) -> Polygon:
         xy = self.vertices
@@ -70,21 +86,14 @@ class View:
         rho = np.hypot(rel[:, 0], rel[:, 1])
         theta0 = self.angles[0]
         phi = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - theta0, 2 * math.pi) + theta0
-        k = np.searchsorted(self.angles, phi, side="right") - 1
-        n = len(self.angles)
-        if self.full:
-            nxt = (k + 1) % n
-            inside = np.ones(len(points), dtype=bool)
-        else:
-            inside = phi <= self.angles[-1]
-            k = np.minimum(k, n - 2)
-            nxt = k + 1
-        a_ang, b_ang = self.angles[k], self.angles[nxt]
-        a = self.ranges[k, None] * np.column_stack([np.cos(a_ang), np.sin(a_ang)])
-        b = self.ranges[nxt, None] * np.column_stack([np.cos(b_ang), np.sin(b_ang)])
+        k = self.angles.searchsorted(phi, side="right") - 1  # phi >= angles[0], so k >= 0
+        if not self.full:
+            k = np.minimum(k, len(self.angles) - 2)
+        turn, step = self._edges
         with np.errstate(divide="ignore", invalid="ignore"):
-            edge = cross(b, a) * rho / cross(b - a, rel)
-        return inside & ((rho == 0) | (rho < edge))
+            edge = turn[k] * rho / cross(step[k], rel)
+        inside = (rho == 0) | (rho < edge)
+        return inside if self.full else inside & (phi <= self.angles[-1])
 
 
 def build_view(beams: Beams, lines: np.ndarray, met, config: MappingConfig) -> View:
@@ -130,19 +139,19 @@ def build_view(beams: Beams, lines: np.ndarray, met, config: MappingConfig) -> V
         drop[[0, -1]] = False
     # a step edge i -> i + 1 becomes two: the nearer range is held to the farther beam's bearing,
     # or to the nearer beam's wall line where that crosses the farther beam first
-    i = np.flatnonzero(step)
+    i = step.nonzero()[0]
     j = nxt[i]
     ahead = r[i] <= r[j]
     extra_key = np.where(ahead, 2 * j, 2 * i + 2)
     near, far = np.where(ahead, i, j), np.where(ahead, j, i)
     extra_angle = beams.angles[far]
     extra_range = np.minimum(r[near], _line_range(beams, lines, line[near], far))
-    keep = np.flatnonzero(~drop)
+    keep = (~drop).nonzero()[0]
     key = np.concatenate([2 * keep + 1, extra_key])
-    order = np.argsort(key, kind="stable")
+    order = key.argsort(kind="stable")
     angles = np.concatenate([beams.angles[keep], extra_angle])[order]
     ranges = np.concatenate([r[keep], extra_range])[order]
-    along = np.flatnonzero(_one_surface(beams, measured, hit | on_line, dropout & ~on_line, i, j, config))
+    along = _one_surface(beams, measured, hit | on_line, dropout & ~on_line, i, j, config).nonzero()[0]
     corner = beams.origin + np.maximum(extra_range[along], MIN_RANGE_M)[:, None] * beams.directions[far[along]]
     vertex = beams.origin + np.maximum(r, MIN_RANGE_M)[:, None] * beams.directions
     m = len(along)
@@ -188,7 +197,7 @@ def _line_range(beams: Beams, lines: np.ndarray, line: np.ndarray, beam: np.ndar
     """Range (m) at which each ``beam`` meets the infinite line ``lines[line]`` ahead of the
     laser; inf where ``line`` is -1 or the line is parallel to or behind the beam."""
     out = np.full(len(beam), np.inf)
-    ok = np.flatnonzero(line >= 0)
+    ok = (line >= 0).nonzero()[0]
     if len(ok):
         seg = lines[line[ok]]
         a, e = seg[:, :2] - beams.origin, seg[:, 2:] - seg[:, :2]

@@ -41,6 +41,8 @@ import numpy as np
 
 from ...errors import InputError
 from ...mapping import LineMap, MappingConfig, cell_indices
+from ...mapping.cells import insert_sorted
+from ...mapping.geometry import dot
 from ...motion.paths import heading_along
 from ...observation import Decision, Observation
 from ...vectors import nearest_segment_distance, unit
@@ -151,13 +153,13 @@ class FFSController(Controller):
         g_hat = unit(self.memory.gradient(p.eta2, among=places))
         d_hat = distance_lower_bound(p_star, cal.p0_dbm, cal.d0, p.eps_hat)
         centres, ids = self.map.detected_cells(p.cell_size)
-        self._discard(here, centres, ids, d_hat)
-        decision = self._force_step(here, centres, ids, d_hat, g_hat)
+        in_d = self._discard(here, centres, ids, d_hat)
+        decision = self._force_step(here, centres[~in_d], ids, d_hat, g_hat)
         if decision is None and p.restart and len(self.discarded):
             self.discarded = np.empty(0, dtype=np.int64)  # nothing left: forget D and search again
             self._given_up.clear()
             self.restarts += 1
-            decision = self._force_step(here, centres, ids, d_hat, g_hat)
+            decision = self._force_step(here, centres, ids, d_hat, g_hat)  # every cell a candidate again
         if decision is None:
             return Decision(heading=obs.pose[2], step_length=0.0, mode="all-discarded", done=True,
                             reason="all_discarded", info={"d_hat": d_hat})
@@ -171,12 +173,12 @@ class FFSController(Controller):
         propagation path, and it would drag P* down and d_hat past the true distance, or bend
         the gradient."""
         d = self.memory.positions - here
-        near = np.flatnonzero(np.einsum("ij,ij->i", d, d) < radius * radius)
+        near = (dot(d, d) < radius * radius).nonzero()[0]
         if not self.params.seen_readings:
             return near
         return near[self.map.visible_from(here, self.memory.positions[near])]
 
-    def _force_step(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float,
+    def _force_step(self, here: np.ndarray, candidate: np.ndarray, ids: np.ndarray, d_hat: float,
                     g_hat: np.ndarray) -> Decision | None:
         """Steps 3-5 of the module docstring: forces, motion target, heading; None when neither a
         candidate cell nor a frontier is left. With C empty, ``frontier_targets`` picks the target
@@ -190,7 +192,6 @@ class FFSController(Controller):
         compensation line hides lies at least d_hat away (eq. 3), so a nearby pocket the laser has
         not seen into cannot outweigh the open frontiers beyond d_hat."""
         p = self.params
-        candidate = centres[~in_sorted(ids, self.discarded)]
         b_centres, b_lengths = self.map.compensation_cells(p.cell_size)
         f_c = attraction(candidate, (p.cell_size / p.zeta_cell) ** 2, here, g_hat, p.zeta_C, p.tau_C, p.cell_size)
         b_min_distance = max(p.cell_size, d_hat) if p.compensation_floor_d_hat else p.cell_size
@@ -233,11 +234,11 @@ class FFSController(Controller):
         if not len(scores) or not np.isfinite(scores).any():
             self._target = None
             return None
-        best = self._best_with_room(choices, scores) if p.targets_with_room else int(np.argmax(scores))
+        best = self._best_with_room(choices, scores) if p.targets_with_room else int(scores.argmax())
         last = self._target
         if last is not None and last[0] == mode:
             gap = np.hypot(*(choices - last[1]).T)
-            k = int(np.argmin(gap))
+            k = int(gap.argmin())
             if gap[k] <= 2 * p.step_length and np.isfinite(scores[k]) and scores[k] * p.commitment >= scores[best]:
                 best = k
         target = choices[best].copy()
@@ -263,14 +264,24 @@ class FFSController(Controller):
     def _best_with_room(self, choices: np.ndarray, scores: np.ndarray) -> int:
         """Index of the highest-scoring cell of ``choices`` with room for the robot (the best
         overall if none has). Cells are checked in order of their score, ``ROOM_CHECK_BATCH`` at
-        a time, so the usual case costs one small distance computation."""
-        order = np.argsort(-scores, kind="stable")
+        a time, so the usual case costs one small distance computation (and no full sort)."""
+        k = ROOM_CHECK_BATCH
+        if len(scores) > 4 * k:
+            # the first batch of the order below: the k best, ties by index
+            key = np.where(np.isfinite(scores), -scores, np.inf)
+            best = (key <= np.partition(key, k - 1)[k - 1]).nonzero()[0]
+            batch = best[key[best].argsort(kind="stable")][:k]
+            batch = batch[np.isfinite(scores[batch])]
+            room = nearest_segment_distance(choices[batch], self.map.lines) >= self.task.robot_radius
+            if room.any():
+                return int(batch[room.argmax()])
+        order = (-scores).argsort(kind="stable")
         order = order[np.isfinite(scores[order])]
         for start in range(0, len(order), ROOM_CHECK_BATCH):
             batch = order[start:start + ROOM_CHECK_BATCH]
             room = nearest_segment_distance(choices[batch], self.map.lines) >= self.task.robot_radius
             if room.any():
-                return int(batch[np.argmax(room)])
+                return int(batch[room.argmax()])
         return int(order[0])
 
     def _heading_to(self, here: np.ndarray, target: np.ndarray, ids: np.ndarray) -> tuple[float, bool]:
@@ -285,7 +296,7 @@ class FFSController(Controller):
         free = self._cells_with_room(ids)
         if not len(free):
             return straight, False
-        goal = free[int(np.argmin(np.hypot(*((free + 0.5) * size - target).T)))]
+        goal = free[int(np.hypot(*((free + 0.5) * size - target).T).argmin())]
         path = grid_path(free, tuple(np.floor(here / size).astype(int)), tuple(goal))
         if len(path) < 2:
             return straight, False
@@ -298,37 +309,43 @@ class FFSController(Controller):
             size, radius, lines = self.params.cell_size, self.task.robot_radius, self.map.lines
             ij = np.column_stack(cell_indices(ids))
             centres = (ij + 0.5) * size
-            # a centre outside every line's bounding box grown by the radius keeps it from all
+            # a centre outside every line's bounding box grown by the radius keeps it from all; the
+            # centres run by x (ids ascend by i), so a box's x range is a slice of them
+            lo, hi = np.minimum(lines[:, :2], lines[:, 2:]) - radius, np.maximum(lines[:, :2], lines[:, 2:]) + radius
+            x, y = centres[:, 0], centres[:, 1]
+            first, last = x.searchsorted(lo[:, 0], side="left"), x.searchsorted(hi[:, 0], side="right")
             near = np.zeros(len(ij), dtype=bool)
-            for box in np.column_stack([np.minimum(lines[:, :2], lines[:, 2:]) - radius,
-                                        np.maximum(lines[:, :2], lines[:, 2:]) + radius]):
-                near |= ((centres >= box[:2]) & (centres <= box[2:])).all(axis=1)
+            for a, b, y0, y1 in zip(first.tolist(), last.tolist(), lo[:, 1].tolist(), hi[:, 1].tolist()):
+                if a < b:
+                    near[a:b] |= (y[a:b] >= y0) & (y[a:b] <= y1)
             clear = ~near
             clear[near] = nearest_segment_distance(centres[near], lines) >= radius
             self._room_cells = (self.map.version, ij[clear])
         return self._room_cells[1]
 
-    def _discard(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float) -> None:
-        """Eqs. (5)-(6): add the cells within d_hat (m) that the robot sees to D.
+    def _discard(self, here: np.ndarray, centres: np.ndarray, ids: np.ndarray, d_hat: float) -> np.ndarray:
+        """Eqs. (5)-(6): add the cells within d_hat (m) that the robot sees to D; return which of
+        the cells ``ids`` are in D.
 
         Reading taken: a cell is seen when its side nearest the robot is, i.e. the line of sight
         is tested to the point half a cell short of the centre. A cell that a mapped wall cuts
         (its centre between the fitted line and the laser's hits, where a grid not aligned with
         the walls puts centres) would otherwise never be seen and stay a candidate for good,
         one the robot cannot reach either."""
+        in_d = in_sorted(ids, self.discarded)
         if d_hat <= 0 or len(ids) == 0:
-            return
+            return in_d
         d = centres - here
-        r2 = np.einsum("ij,ij->i", d, d)
-        near = (r2 < d_hat * d_hat) & ~in_sorted(ids, self.discarded)
-        if not near.any():
-            return
+        r2 = dot(d, d)
+        near = ((r2 < d_hat * d_hat) & ~in_d).nonzero()[0]
+        if not len(near):
+            return in_d
         short = np.maximum(0.0, 1.0 - 0.5 * self.params.cell_size / np.sqrt(r2[near]))
-        seen = self.map.visible_from(here, here + d[near] * short[:, None], max_distance=d_hat)
-        new = ids[near][seen]  # ascending, like every id list of the map, and none in D yet
-        if len(new):
-            at = np.searchsorted(self.discarded, new)
-            self.discarded = np.insert(self.discarded, at, new)
+        seen = near[self.map.visible_from(here, here + d[near] * short[:, None], max_distance=d_hat)]
+        if len(seen):
+            self.discarded = insert_sorted(self.discarded, ids[seen])[0]  # ascending, none in D yet
+            in_d[seen] = True
+        return in_d
 
     def _looping(self, here: np.ndarray) -> bool:
         p = self.params
@@ -361,7 +378,7 @@ def in_sorted(values: np.ndarray, sorted_array: np.ndarray) -> np.ndarray:
     cheaper than np.isin's sort for the discarded set)."""
     if not len(sorted_array):
         return np.zeros(len(values), dtype=bool)
-    at = np.minimum(np.searchsorted(sorted_array, values), len(sorted_array) - 1)
+    at = np.minimum(sorted_array.searchsorted(values), len(sorted_array) - 1)
     return sorted_array[at] == values
 
 
