@@ -8,8 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from ffs_bullet.controllers.bayes.grid import (Window, map_layers, reachable_from, unknown_along, unknown_lengths,
-                                               window_around)
+from scipy import ndimage
+
+from ffs_bullet.controllers.bayes.grid import (Window, line_cells, map_layers, reachable_from, unknown_along,
+                                               unknown_lengths, window_around)
 from ffs_bullet.mapping import LineMap, synthetic_scan
 
 
@@ -23,6 +25,44 @@ def test_window_indexing_and_growth():
     bigger = w.union(Window(0.5, 3, -4, 2, 2))
     assert (bigger.i0, bigger.j0, bigger.ni, bigger.nj) == (-2, -4, 9, 9)
     assert np.allclose(bigger.centres[bigger.cell_of(w.centres)], w.centres)
+
+
+def four_connected(window, blocked, a, b) -> bool:
+    """Whether the cells of points a and b are joined by a 4-connected run of free cells."""
+    labels, _ = ndimage.label(~blocked.reshape(window.shape))
+    la, lb = labels.ravel()[window.cell_of(np.array([a, b]))]
+    return bool(la) and la == lb
+
+
+def test_a_gap_of_one_and_a_half_cells_between_line_ends_stays_open():
+    rng = np.random.default_rng(5)
+    w = Window(0.4, -20, -20, 40, 40)
+    for _ in range(200):
+        x, y = rng.uniform(-2.0, 2.0, 2)
+        gap = 0.6 + rng.uniform(0.0, 0.02)
+        wall = np.array([[-10.0, y, x, y], [x + gap, y, 10.0, y]])  # a wall across the window, with a doorway
+        if rng.random() < 0.5:
+            wall = wall[:, [1, 0, 3, 2]]  # the same along y
+        blocked = line_cells(w, wall)
+        middle = wall[0, 2:] + 0.5 * (wall[1, :2] - wall[0, 2:])
+        normal = np.array([0.0, 0.6]) if wall[0, 1] == wall[0, 3] else np.array([0.6, 0.0])
+        assert four_connected(w, blocked, middle - normal, middle + normal)
+
+
+def test_lines_meeting_at_corners_and_tees_close_the_way():
+    rng = np.random.default_rng(6)
+    w = Window(0.4, -20, -20, 40, 40)
+    for _ in range(200):
+        x, y = rng.uniform(-2.0, 2.0, 2)
+        sx, sy = rng.uniform(1.2, 3.0, 2)
+        split = x + rng.uniform(0.3, sx - 0.3)
+        box = np.array([[x, y, x + sx, y], [x + sx, y, x + sx, y + sy], [x + sx, y + sy, x, y + sy],
+                        [x, y + sy, x, y], [split, y, split, y + sy]])  # four corners and two tees
+        blocked = line_cells(w, box)
+        left, right, outside = [(x + split) / 2, y + sy / 2], [(split + x + sx) / 2, y + sy / 2], [x - 1.0, y - 1.0]
+        assert not four_connected(w, blocked, left, outside)
+        assert not four_connected(w, blocked, right, outside)
+        assert not four_connected(w, blocked, left, right)
 
 
 def room_map(faces, poses):

@@ -25,6 +25,8 @@ from ...mapping.cells import CellGrid
 from ...vectors import nearest_segment_distance
 
 _FOUR = ndimage.generate_binary_structure(2, 1)
+#: How much (in cells) shorter than mapped a line's ends are drawn in the blocked layer.
+END_SLACK = 0.25
 
 
 @dataclass(frozen=True)
@@ -138,12 +140,24 @@ def map_layers(window: Window, line_map, here: np.ndarray, clearance: float) -> 
 
 def line_cells(window: Window, lines: np.ndarray) -> np.ndarray:
     """Flat mask of the cells that a line of ``lines`` (k, 4) in m passes through, drawn as
-    8-connected chains (:meth:`~ffs_bullet.mapping.cells.CellGrid.mark_along`)."""
+    8-connected chains (:meth:`~ffs_bullet.mapping.cells.CellGrid.mark_along`) with each end
+    ``END_SLACK`` of a cell short (a line shorter than twice that is drawn as its midpoint's cell).
+
+    A mapped doorway is narrower than the opening (a line fit stops at the last beam hit on the
+    frame), and an end drawn at full length marks a whole cell: a gap of just under two cells
+    between two ends could close. Drawn short, a gap of 2 - 2 END_SLACK cells always leaves a cell
+    free, while two lines that meet at a corner or a T still close the way: their end cells stay
+    8-adjacent, which a 4-connected fill does not cross."""
     out = np.zeros(window.count, dtype=bool)
     if not len(lines):
         return out
+    lines = np.asarray(lines, dtype=float).reshape(-1, 4)
+    a, b = lines[:, :2], lines[:, 2:]
+    length = np.hypot(*(b - a).T)
+    cut = np.minimum(END_SLACK * window.size, 0.5 * length) / np.maximum(length, 1e-12)
+    shortened = np.hstack([a + cut[:, None] * (b - a), b - cut[:, None] * (b - a)])
     raster = CellGrid(window.size)
-    raster.mark_along(np.asarray(lines, dtype=float).reshape(-1, 4))
+    raster.mark_along(shortened)
     ii, jj = np.nonzero(raster.mask)
     at = window.flat(ii + raster.i0, jj + raster.j0)
     out[at[at >= 0]] = True
