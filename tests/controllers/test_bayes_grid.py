@@ -10,7 +10,7 @@ import pytest
 
 from scipy import ndimage
 
-from ffs_bullet.controllers.bayes.grid import (Window, line_cells, map_layers, reachable_from, unknown_along,
+from ffs_bullet.controllers.bayes.grid import (END_SLACK, Window, line_cells, map_layers, reachable_from, unknown_along,
                                                unknown_lengths, window_around)
 from ffs_bullet.mapping import LineMap, synthetic_scan
 
@@ -34,12 +34,12 @@ def four_connected(window, blocked, a, b) -> bool:
     return bool(la) and la == lb
 
 
-def test_a_gap_of_one_and_a_half_cells_between_line_ends_stays_open():
+def test_a_gap_of_two_cells_less_the_end_slack_between_line_ends_stays_open():
     rng = np.random.default_rng(5)
     w = Window(0.4, -20, -20, 40, 40)
     for _ in range(200):
         x, y = rng.uniform(-2.0, 2.0, 2)
-        gap = 0.6 + rng.uniform(0.0, 0.02)
+        gap = (2 - 2 * END_SLACK) * w.size + rng.uniform(0.001, 0.02)
         wall = np.array([[-10.0, y, x, y], [x + gap, y, 10.0, y]])  # a wall across the window, with a doorway
         if rng.random() < 0.5:
             wall = wall[:, [1, 0, 3, 2]]  # the same along y
@@ -47,6 +47,15 @@ def test_a_gap_of_one_and_a_half_cells_between_line_ends_stays_open():
         middle = wall[0, 2:] + 0.5 * (wall[1, :2] - wall[0, 2:])
         normal = np.array([0.0, 0.6]) if wall[0, 1] == wall[0, 3] else np.array([0.6, 0.0])
         assert four_connected(w, blocked, middle - normal, middle + normal)
+
+
+def test_a_doorway_just_under_two_cells_stays_open_when_its_ends_cross_cell_boundaries():
+    # the ends 0.5 mm past the boundaries y = -6.4 and y = -5.6 of 0.4 m cells: drawn at full
+    # length, each end marks the cell beyond its boundary, and the 0.799 m gap is shut
+    w = Window(0.4, -40, -40, 80, 80)
+    wall = np.array([[8.11, 20.0, 8.11, -5.6005], [8.11, -20.0, 8.11, -6.3995]])  # across the window
+    assert four_connected(w, line_cells(w, wall), (7.5, -6.0), (8.7, -6.0))
+    assert not four_connected(w, line_cells(w, np.array([[8.11, 20.0, 8.11, -20.0]])), (7.5, -6.0), (8.7, -6.0))
 
 
 def test_lines_meeting_at_corners_and_tees_close_the_way():
