@@ -88,14 +88,7 @@ def _time_parts(totals: dict) -> None:
     """Wrap every part of :data:`PARTS` with a timer adding its CPU time to ``totals[label]``."""
     import importlib
 
-    def timed(inner, label):
-        def wrapper(*args, **kwargs):
-            t0 = time.process_time()
-            try:
-                return inner(*args, **kwargs)
-            finally:
-                totals[label] += time.process_time() - t0
-        return wrapper
+    from profile_trial import timed  # the sibling script's timer (scripts/ is on sys.path when run)
 
     for label, where, names, _ in PARTS:
         module, _, cls = where.partition(":")
@@ -103,7 +96,7 @@ def _time_parts(totals: dict) -> None:
         owner = getattr(owner, cls) if cls else owner
         totals[label] = 0.0
         for name in names.split():
-            setattr(owner, name, timed(getattr(owner, name), label))
+            timed(owner, name, label, totals)
 
 
 def _differences(a, b, tol: float = 1e-9) -> list[str]:

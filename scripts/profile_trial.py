@@ -24,7 +24,7 @@ from ffs_bullet.sim.scene import Scene
 
 
 def timed(owner, name: str, label: str, totals: dict) -> None:
-    """Replace ``owner.name`` by a version that adds its wall time to ``totals[label]``."""
+    """Replace ``owner.name`` by a version that adds its CPU time to ``totals[label]``."""
     inner = getattr(owner, name)
 
     def wrapper(*args, **kwargs):
