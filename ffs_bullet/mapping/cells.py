@@ -105,14 +105,18 @@ class CellGrid:
         """Whether each of ``points`` (n, 2) in m has a marked cell among those of the corners of
         the square of side 0.9 ``size`` around it. That holds for every point within ``size`` / 5
         of a segment given to :meth:`mark_along`, and for none farther than 2.1 ``size`` from all of them."""
+        return self.near_marked_xy(points[:, 0], points[:, 1])
+
+    def near_marked_xy(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """:meth:`near_marked` of the points of coordinates ``x``, ``y`` (n,) in m."""
         ni, nj = self.mask.shape
         if not ni:
-            return np.zeros(len(points), dtype=bool)
+            return np.zeros(len(x), dtype=bool)
         q = 0.45 * self.size
         # rows: x - q, x + q, y - q, y + q, turned into the corners' raster indices (the raster's
         # rim is never marked, so clipping onto it changes nothing)
-        c = np.empty((4, len(points)))
-        c[:2], c[2:] = points[:, 0], points[:, 1]
+        c = np.empty((4, len(x)))
+        c[:2], c[2:] = x, y
         c += np.array([[-q], [q], [-q], [q]])
         c /= self.size
         idx = np.floor(c, out=c).astype(np.int64)

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .cells import CellGrid
-from .geometry import boundary_edges, cross, dot, rows4, segment_lengths, trues
+from .geometry import boundary_edges, columns, segment_lengths, trues
 
 
 def compensation_lines(area, lines: np.ndarray, explain: float, min_length: float, surface: CellGrid) -> np.ndarray:
@@ -27,10 +27,18 @@ def compensation_lines(area, lines: np.ndarray, explain: float, min_length: floa
     edges, ring = boundary_edges(area)
     edge_id, lo, hi = _explained(edges, lines, explain)
     piece_edge, t0, t1 = _uncovered(edges, *_complement(len(edges), edge_id, lo, hi), surface)
-    a, e = edges[piece_edge, :2], edges[piece_edge, 2:] - edges[piece_edge, :2]
-    pieces = rows4(a + e * t0[:, None], a + e * t1[:, None])
+    x, y, ex, ey = _starts_and_steps(edges, piece_edge)
+    pieces = columns(x + ex * t0, y + ey * t0, x + ex * t1, y + ey * t1)
     keep = _long_chains(pieces, piece_edge, t0, t1, ring, min_length)
-    return pieces[keep]
+    return pieces.compress(keep, axis=0)
+
+
+def _starts_and_steps(edges: np.ndarray, which: np.ndarray):
+    """x0, y0 and x1 - x0, y1 - y0 of the ``edges`` (k, 4) of indices ``which``, as columns
+    (gathered with ``take``: fancy indexing rows of a 2-D array costs several times more)."""
+    seg = edges.take(which, axis=0)
+    x, y = seg[:, 0], seg[:, 1]
+    return x, y, seg[:, 2] - x, seg[:, 3] - y
 
 
 def _explained(edges: np.ndarray, lines: np.ndarray, eps: float):
@@ -39,20 +47,22 @@ def _explained(edges: np.ndarray, lines: np.ndarray, eps: float):
         return np.empty(0, dtype=np.int64), np.empty(0), np.empty(0)
     edge_id, line_id = _near_boxes(edges, lines, eps)
     n = len(edge_id)
-    a = edges[edge_id, :2]
-    e = (edges[:, 2:] - edges[:, :2])[edge_id]
-    w = lines[:, 2:] - lines[:, :2]
-    wlen = np.maximum(np.hypot(w[:, 0], w[:, 1]), 1e-12)
-    w = (w / wlen[:, None])[line_id]
-    rel = a - lines[line_id, :2]
+    ax, ay, ex, ey = _starts_and_steps(edges, edge_id)
+    lx, ly = lines[:, 0], lines[:, 1]
+    wx, wy = lines[:, 2] - lx, lines[:, 3] - ly
+    wlen = np.maximum(np.hypot(wx, wy), 1e-12)
+    ux, uy = (wx / wlen).take(line_id), (wy / wlen).take(line_id)
+    rx, ry = ax - lx.take(line_id), ay - ly.take(line_id)
     # the slab of the capsule's side (across the line) and of its length (along it), then its
     # two round caps, each as one array pass over every pair
-    across = np.concatenate([cross(w, rel), dot(w, rel)])
-    rate = np.concatenate([cross(w, e), dot(w, e)])
-    low, high = np.zeros(2 * n), np.concatenate([np.zeros(n), wlen[line_id]])
+    across = np.concatenate([ux * ry - uy * rx, ux * rx + uy * ry])
+    rate = np.concatenate([ux * ey - uy * ex, ux * ex + uy * ey])
+    low, high = np.zeros(2 * n), np.concatenate([np.zeros(n), wlen.take(line_id)])
     low[:n], high[:n] = -eps, eps
     slab_lo, slab_hi = _linear_interval(across, rate, low, high)
-    cap_lo, cap_hi = _disc_interval(np.concatenate([rel, a - lines[line_id, 2:]]), np.concatenate([e, e]), eps)
+    cap_lo, cap_hi = _disc_interval(np.concatenate([rx, ax - lines[:, 2].take(line_id)]),
+                                    np.concatenate([ry, ay - lines[:, 3].take(line_id)]),
+                                    np.concatenate([ex, ex]), np.concatenate([ey, ey]), eps)
     c_lo = np.concatenate([np.maximum(slab_lo[:n], slab_lo[n:]), cap_lo]).reshape(3, n)
     c_hi = np.concatenate([np.minimum(slab_hi[:n], slab_hi[n:]), cap_hi]).reshape(3, n)
     ok = c_lo <= c_hi
@@ -83,11 +93,11 @@ def _linear_interval(f0, f1, low, high):
     return lo, hi
 
 
-def _disc_interval(rel, e, eps):
-    """Interval of t where |rel + e t| <= eps."""
-    qa = dot(e, e)
-    qb = dot(e, rel)
-    qc = dot(rel, rel) - eps * eps
+def _disc_interval(rx, ry, ex, ey, eps):
+    """Interval of t where |(rx, ry) + (ex, ey) t| <= eps."""
+    qa = ex * ex + ey * ey
+    qb = ex * rx + ey * ry
+    qc = (rx * rx + ry * ry) - eps * eps
     disc = qb * qb - qa * qc
     root = np.sqrt(np.maximum(disc, 0.0))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -121,15 +131,16 @@ def _uncovered(edges: np.ndarray, piece_edge, t0, t1, surface: CellGrid):
     """The pieces (edge, t0, t1) cut where they run through cells of ``surface``: each piece is
     cut into parts of at most half a cell, and the parts whose midpoints are in a marked cell
     are left out."""
-    a, e = edges[piece_edge, :2], edges[piece_edge, 2:] - edges[piece_edge, :2]
-    length = (t1 - t0) * np.hypot(e[:, 0], e[:, 1])
+    ax, ay, ex, ey = _starts_and_steps(edges, piece_edge)
+    length = (t1 - t0) * np.hypot(ex, ey)
     count = np.maximum(np.ceil(length / (surface.size / 2)), 1).astype(np.int64)
     piece = np.arange(len(count)).repeat(count)
     k = np.arange(count.sum()) - (count.cumsum() - count).repeat(count)
     span = (t1 - t0)[piece] / count[piece]
     lo = np.where(k == 0, t0[piece], t0[piece] + span * k)
     hi = np.where(k == count[piece] - 1, t1[piece], t0[piece] + span * (k + 1))
-    keep = (~surface.near_marked(a[piece] + e[piece] * (0.5 * (lo + hi))[:, None])).nonzero()[0]
+    mid = 0.5 * (lo + hi)
+    keep = (~surface.near_marked_xy(ax[piece] + ex[piece] * mid, ay[piece] + ey[piece] * mid)).nonzero()[0]
     first = trues(len(keep))
     first[1:] = keep[1:] != keep[:-1] + 1
     first[1:] |= piece[keep[1:]] != piece[keep[:-1]]

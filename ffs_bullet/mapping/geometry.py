@@ -84,4 +84,4 @@ def boundary_edges(area) -> tuple[np.ndarray, np.ndarray]:
     else:
         coords, ring = shapely.get_coordinates(shapely.get_rings(shapely.get_parts(area)), return_index=True)
     same = ring[1:] == ring[:-1]
-    return rows4(coords[:-1], coords[1:])[same], ring[:-1][same]
+    return rows4(coords[:-1], coords[1:]).compress(same, axis=0), ring[:-1].compress(same)
