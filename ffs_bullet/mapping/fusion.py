@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from .config import MappingConfig
-from .geometry import MOMENTS, along, cross, fit_moments, segment_lengths
+from .geometry import MOMENTS, columns, fit_moments, segment_lengths
 
 
 class LineStore:
@@ -114,23 +114,27 @@ class LineStore:
         """Pairs (i changed, j < i or j unchanged) of lines that describe one wall."""
         cfg = self.config
         idx = changed.nonzero()[0]
-        i = idx.repeat(len(self))
-        j = np.broadcast_to(np.arange(len(self)), (len(idx), len(self))).ravel()
-        keep = ((j < i) | ~changed[j]) & (np.abs(cross(self.direction[i], self.direction[j]))
-                                           <= math.sin(cfg.merge_angle))
-        i, j = i[keep], j[keep]
+        n = len(self)
+        dx, dy = self.direction[:, 0], self.direction[:, 1]
+        # (changed, every line) as a matrix, row by row: the pairs in the order of i, then j
+        ix, iy = dx.take(idx)[:, None], dy.take(idx)[:, None]
+        parallel = np.abs(ix * dy - iy * dx) <= math.sin(cfg.merge_angle)
+        parallel &= (np.arange(n) < idx[:, None]) | ~changed
+        row, j = np.divmod(parallel.ravel().nonzero()[0], n)
+        i = idx.take(row)
         if not len(i):
             return i, j
         length = segment_lengths(self.ends)
-        longer = length[i] >= length[j]
+        longer = length.take(i) >= length.take(j)
         ref, other = np.where(longer, i, j), np.where(longer, j, i)
-        c, u = self.centre[ref], self.direction[ref]
-        other_ends, ref_ends = self.ends[other], self.ends[ref]
+        cx, cy = self.centre[:, 0].take(ref), self.centre[:, 1].take(ref)
+        ux, uy = dx.take(ref), dy.take(ref)
+        oe, re = self.ends.take(other, axis=0), self.ends.take(ref, axis=0)
         # the other line's end points and the reference line's, relative to the reference line
-        rel = np.stack([other_ends[:, :2], other_ends[:, 2:], ref_ends[:, :2], ref_ends[:, 2:]]) - c
-        across = np.abs(cross(u, rel[:2]))
-        near = np.maximum(across[0], across[1]) <= cfg.merge_distance
-        t0, t1, r0, r1 = np.einsum("...i,...i->...", rel, u)
+        ox0, oy0, ox1, oy1 = oe[:, 0] - cx, oe[:, 1] - cy, oe[:, 2] - cx, oe[:, 3] - cy
+        near = np.maximum(np.abs(ux * oy0 - uy * ox0), np.abs(ux * oy1 - uy * ox1)) <= cfg.merge_distance
+        t0, t1 = ox0 * ux + oy0 * uy, ox1 * ux + oy1 * uy
+        r0, r1 = (re[:, 0] - cx) * ux + (re[:, 1] - cy) * uy, (re[:, 2] - cx) * ux + (re[:, 3] - cy) * uy
         gap = np.maximum(np.minimum(t0, t1), np.minimum(r0, r1)) - np.minimum(np.maximum(t0, t1), np.maximum(r0, r1))
         ok = near & (gap <= cfg.merge_gap)
         return i[ok], j[ok]
@@ -144,16 +148,18 @@ class LineStore:
         moments = np.zeros((len(labels), MOMENTS))
         np.add.at(moments, inverse, self.moments)
         centre, direction, _ = fit_moments(moments)
-        c, u = centre[inverse], direction[inverse]
-        t = np.concatenate([along(self.ends[:, :2], c, u), along(self.ends[:, 2:], c, u)])
+        cx, cy = centre[:, 0].take(inverse), centre[:, 1].take(inverse)
+        ux, uy = direction[:, 0].take(inverse), direction[:, 1].take(inverse)
+        e = self.ends
+        t = np.concatenate([(e[:, 0] - cx) * ux + (e[:, 1] - cy) * uy, (e[:, 2] - cx) * ux + (e[:, 3] - cy) * uy])
         lab = np.concatenate([inverse, inverse])
         lo = np.full(len(labels), np.inf)
         hi = np.full(len(labels), -np.inf)
         np.minimum.at(lo, lab, t)
         np.maximum.at(hi, lab, t)
         self.moments, self.centre, self.direction = moments, centre, direction
-        self.ends = np.empty((len(labels), 4))
-        self.ends[:, :2], self.ends[:, 2:] = centre + direction * lo[:, None], centre + direction * hi[:, None]
+        x, y, ux, uy = centre[:, 0], centre[:, 1], direction[:, 0], direction[:, 1]
+        self.ends = columns(x + ux * lo, y + uy * lo, x + ux * hi, y + uy * hi)
         merged = np.bincount(inverse, minlength=len(labels)) > 1
         return inverse, merged
 
