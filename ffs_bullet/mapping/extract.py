@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import MappingConfig
-from .geometry import MOMENTS, along, cross, fit_moments, prefix_moments, rows4, trues
+from .geometry import MOMENTS, columns, fit_moments, prefix_moments, trues
 
 
 @dataclass(frozen=True)
@@ -52,8 +52,9 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
     order, c_start, c_stop = _clusters(points, ranges, angles, hits, cyclic, config)
     big = c_stop - c_start + 1 >= config.min_points
     c_start, c_stop = c_start[big], c_stop[big]
-    pts = points[order]
-    starts, stops = _split(pts, c_start, c_stop, config.split_distance)
+    pts = points.take(order, axis=0)
+    px, py = pts[:, 0].copy(), pts[:, 1].copy()
+    starts, stops = _split(px, py, c_start, c_stop, config.split_distance)
     by_start = starts.argsort(kind="stable")
     starts, stops = starts[by_start], stops[by_start]
     shared = starts[1:] == stops[:-1]  # a split point (a corner) belongs to neither fit
@@ -62,20 +63,20 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
     keep = stops - starts + 1 >= config.min_points
     starts, stops = starts[keep], stops[keep]
     prefix = prefix_moments(pts)
-    centre, direction, _ = fit_moments(prefix[stops + 1] - prefix[starts])
+    centre, direction, _ = fit_moments(prefix.take(stops + 1, axis=0) - prefix.take(starts, axis=0))
     cluster = c_start.searchsorted(starts, side="right") - 1
-    starts, stops = _grow(pts, starts, stops, centre, direction, c_start[cluster], c_stop[cluster],
+    starts, stops = _grow(px, py, starts, stops, centre, direction, c_start[cluster], c_stop[cluster],
                           3.0 * config.range_sigma + 1e-3, config.min_points + 1)
-    moments = prefix[stops + 1] - prefix[starts]
+    moments = prefix.take(stops + 1, axis=0) - prefix.take(starts, axis=0)
     centre, direction, residual = fit_moments(moments)
-    t0 = along(pts[starts], centre, direction)
-    t1 = along(pts[stops], centre, direction)
-    ends = rows4(centre + direction * t0[:, None], centre + direction * t1[:, None])
+    cx, cy, ux, uy = centre[:, 0], centre[:, 1], direction[:, 0], direction[:, 1]
+    t0 = (px[starts] - cx) * ux + (py[starts] - cy) * uy
+    t1 = (px[stops] - cx) * ux + (py[stops] - cy) * uy
+    ends = columns(cx + ux * t0, cy + uy * t0, cx + ux * t1, cy + uy * t1)
     good = (np.abs(t1 - t0) >= config.min_length) & (residual <= config.max_residual ** 2)
-    return Extraction(moments[good], ends[good])
+    return Extraction(moments.compress(good, axis=0), ends.compress(good, axis=0))
 
-
-def _grow(pts, starts, stops, centre, direction, lo, hi, tol: float, reach: int):
+def _grow(px, py, starts, stops, centre, direction, lo, hi, tol: float, reach: int):
     """Extend each interval over up to ``reach`` neighbouring points of its cluster [lo, hi] that
     lie within ``tol`` (m) of its line (the points a split left near a corner)."""
     sign = np.array([[1], [-1]])  # row 0: onward from the stops, row 1: back from the starts
@@ -83,8 +84,8 @@ def _grow(pts, starts, stops, centre, direction, lo, hi, tol: float, reach: int)
     # (reach, 2, n): the points after the stops and before the starts
     idx = np.concatenate([stops, starts]).reshape(2, n) + sign * np.arange(1, reach + 1)[:, None, None]
     inside = sign * (idx - np.concatenate([hi, lo]).reshape(2, n)) <= 0
-    at = np.minimum(np.maximum(idx, 0), len(pts) - 1)
-    across = direction[:, 0] * (pts[at, 1] - centre[:, 1]) - direction[:, 1] * (pts[at, 0] - centre[:, 0])
+    at = np.minimum(np.maximum(idx, 0), len(px) - 1)
+    across = direction[:, 0] * (py[at] - centre[:, 1]) - direction[:, 1] * (px[at] - centre[:, 0])
     count = np.cumprod(inside & (np.abs(across) <= tol), axis=0).sum(axis=0)
     return starts - count[1], stops + count[0]
 
@@ -112,9 +113,8 @@ def _breaks(points, ranges, angles, hits, cyclic, config) -> np.ndarray:
     """Whether each hit starts a new cluster: two or more lost returns before it, or too far a
     jump from the previous hit, one the breakpoint rule does not explain or wider than
     ``passable_gap`` (index 0 looks back across the wrap of a full-circle scan)."""
-    p = points[hits]
-    step = p[1:] - p[:-1]
-    gap = np.hypot(step[:, 0], step[:, 1])
+    x, y = points[:, 0].take(hits), points[:, 1].take(hits)
+    gap = np.hypot(x[1:] - x[:-1], y[1:] - y[:-1])
     breaks = np.empty(len(hits), dtype=bool)
     a = angles[hits]
     limit = np.minimum(jump_limit(ranges[hits[:-1]], a[1:] - a[:-1], config), config.passable_gap)
@@ -122,7 +122,7 @@ def _breaks(points, ranges, angles, hits, cyclic, config) -> np.ndarray:
     breaks[0] = True
     if cyclic and hits[0] + len(angles) - hits[-1] <= 2:
         wrap = angles[hits[0]] + 2 * np.pi - angles[hits[-1]]
-        breaks[0] = math.dist(p[0], p[-1]) > min(jump_limit(ranges[hits[-1]], wrap, config), config.passable_gap)
+        breaks[0] = math.hypot(x[0] - x[-1], y[0] - y[-1]) > min(jump_limit(ranges[hits[-1]], wrap, config), config.passable_gap)
     return breaks
 
 
@@ -133,20 +133,21 @@ def jump_limit(ranges, step, config: MappingConfig):
     return ranges * np.sin(step) / np.sin(np.maximum(config.break_incidence - step, 1e-3)) + 3.0 * config.range_sigma
 
 
-def _split(pts: np.ndarray, starts: np.ndarray, stops: np.ndarray, threshold: float):
-    """Iterative end-point fit on all intervals at once; returns the final [start, stop] pairs."""
+def _split(px: np.ndarray, py: np.ndarray, starts: np.ndarray, stops: np.ndarray, threshold: float):
+    """Iterative end-point fit on all intervals at once, on the points of coordinates ``px``,
+    ``py``; returns the final [start, stop] pairs."""
     done_s, done_e = [starts[:0]], [stops[:0]]
     while len(starts):
         n = stops - starts + 1
         offsets = n.cumsum() - n
         group = np.arange(len(starts)).repeat(n)
         idx = np.arange(len(group)) + (starts - offsets)[group]
-        a = pts[starts]
-        chord = pts[stops] - a
-        rel = pts[idx] - a[group]
-        area = np.abs(cross(chord[group], rel))  # distance from the chord times its length
+        ax, ay = px[starts], py[starts]
+        chord_x, chord_y = px[stops] - ax, py[stops] - ay
+        # distance from the chord times its length
+        area = np.abs(chord_x[group] * (py[idx] - ay[group]) - chord_y[group] * (px[idx] - ax[group]))
         worst = np.maximum.reduceat(area, offsets)
-        split = (worst > threshold * np.hypot(chord[:, 0], chord[:, 1])) & (n >= 3)
+        split = (worst > threshold * np.hypot(chord_x, chord_y)) & (n >= 3)
         done_s.append(starts[~split])
         done_e.append(stops[~split])
         at_worst = (split[group] & (area == worst[group])).nonzero()[0]
