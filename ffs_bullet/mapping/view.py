@@ -53,22 +53,27 @@ class View:
     surface: np.ndarray
 
     @cached_property
-    def _offsets(self) -> np.ndarray:
-        """The vertices at ``angles`` relative to ``origin`` (m)."""
-        return self.ranges[:, None] * np.column_stack([np.cos(self.angles), np.sin(self.angles)])
+    def _offsets(self) -> tuple[np.ndarray, np.ndarray]:
+        """The vertices at ``angles`` relative to ``origin`` (m): their x and y columns."""
+        return self.ranges * np.cos(self.angles), self.ranges * np.sin(self.angles)
 
     @cached_property
-    def _edges(self) -> tuple[np.ndarray, np.ndarray]:
+    def _edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per vertex k, for the edge from it to the next (wrapping around): cross(next, this)
-        and next - this, of their :attr:`_offsets`."""
-        this = self._offsets
-        following = np.concatenate([this[1:], this[:1]])
-        return cross(following, this), following - this
+        and the x and y of next - this, of their :attr:`_offsets`."""
+        x, y = self._offsets
+        fx, fy = np.concatenate([x[1:], x[:1]]), np.concatenate([y[1:], y[:1]])
+        return fx * y - fy * x, fx - x, fy - y
 
     @cached_property
     def vertices(self) -> np.ndarray:
-        xy = self.origin + self._offsets
-        xy = xy if self.full else np.vstack([self.origin, xy])
+        x, y = self._offsets
+        ox, oy = self.origin
+        start = 0 if self.full else 1
+        xy = np.empty((len(x) + start, 2))
+        xy[start:, 0], xy[start:, 1] = x + ox, y + oy
+        if not self.full:
+            xy[0] = self.origin
         xy.flags.writeable = False
         return xy
 
@@ -77,21 +82,21 @@ class View:
         return Polygon(xy) if len(xy) >= 3 else Polygon()
 
     def bounds(self) -> tuple[float, float, float, float]:
-        xy = self.vertices
-        return float(xy[:, 0].min()), float(xy[:, 1].min()), float(xy[:, 0].max()), float(xy[:, 1].max())
+        x, y = self.vertices[:, 0], self.vertices[:, 1]
+        return float(x.min()), float(y.min()), float(x.max()), float(y.max())
 
     def contains(self, points: np.ndarray) -> np.ndarray:
         """Whether each of ``points`` (n, 2) lies inside the polygon (boundary excluded)."""
-        rel = points - self.origin
-        rho = np.hypot(rel[:, 0], rel[:, 1])
+        rx, ry = points[:, 0] - self.origin[0], points[:, 1] - self.origin[1]
+        rho = np.hypot(rx, ry)
         theta0 = self.angles[0]
-        phi = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - theta0, 2 * math.pi) + theta0
+        phi = np.mod(np.arctan2(ry, rx) - theta0, 2 * math.pi) + theta0
         k = self.angles.searchsorted(phi, side="right") - 1  # phi >= angles[0], so k >= 0
         if not self.full:
             k = np.minimum(k, len(self.angles) - 2)
-        turn, step = self._edges
+        turn, step_x, step_y = self._edges
         with np.errstate(divide="ignore", invalid="ignore"):
-            edge = turn[k] * rho / cross(step[k], rel)
+            edge = turn[k] * rho / (step_x[k] * ry - step_y[k] * rx)
         inside = (rho == 0) | (rho < edge)
         return inside if self.full else inside & (phi <= self.angles[-1])
 
