@@ -34,7 +34,7 @@ from shapely.geometry import Polygon
 from .beams import Beams
 from .config import MappingConfig
 from .extract import jump_limit
-from .geometry import cross
+from .geometry import columns
 
 MIN_RANGE_M = 1e-3  # vertices stay off the origin so the polygon stays simple
 
@@ -157,12 +157,14 @@ def build_view(beams: Beams, lines: np.ndarray, met, config: MappingConfig) -> V
     angles = np.concatenate([beams.angles[keep], extra_angle])[order]
     ranges = np.concatenate([r[keep], extra_range])[order]
     along = _one_surface(beams, measured, hit | on_line, dropout & ~on_line, i, j, config).nonzero()[0]
-    corner = beams.origin + np.maximum(extra_range[along], MIN_RANGE_M)[:, None] * beams.directions[far[along]]
-    vertex = beams.origin + np.maximum(r, MIN_RANGE_M)[:, None] * beams.directions
-    m = len(along)
-    surface = np.empty((2 * m, 4))
-    surface[:m, :2], surface[:m, 2:] = vertex[i[along]], corner
-    surface[m:, :2], surface[m:, 2:] = corner, vertex[j[along]]
+    ox, oy = beams.origin
+    dx, dy = beams.directions[:, 0], beams.directions[:, 1]
+    fa, ia, ja = far[along], i[along], j[along]
+    reach = np.maximum(extra_range[along], MIN_RANGE_M)  # the corners, then the beams' vertices either side
+    cx, cy = ox + reach * dx.take(fa), oy + reach * dy.take(fa)
+    ri, rj = np.maximum(r.take(ia), MIN_RANGE_M), np.maximum(r.take(ja), MIN_RANGE_M)
+    surface = columns(np.concatenate([ox + ri * dx.take(ia), cx]), np.concatenate([oy + ri * dy.take(ia), cy]),
+                      np.concatenate([cx, ox + rj * dx.take(ja)]), np.concatenate([cy, oy + rj * dy.take(ja)]))
     return View(origin=beams.origin, angles=angles, ranges=np.maximum(ranges, MIN_RANGE_M), full=beams.full,
                 surface=surface)
 
@@ -204,9 +206,11 @@ def _line_range(beams: Beams, lines: np.ndarray, line: np.ndarray, beam: np.ndar
     out = np.full(len(beam), np.inf)
     ok = (line >= 0).nonzero()[0]
     if len(ok):
-        seg = lines[line[ok]]
-        a, e = seg[:, :2] - beams.origin, seg[:, 2:] - seg[:, :2]
+        seg = lines.take(line[ok], axis=0)
+        ax, ay = seg[:, 0] - beams.origin[0], seg[:, 1] - beams.origin[1]
+        ex, ey = seg[:, 2] - seg[:, 0], seg[:, 3] - seg[:, 1]
+        b = beam[ok]
         with np.errstate(divide="ignore", invalid="ignore"):
-            t = cross(a, e) / cross(beams.directions[beam[ok]], e)
+            t = (ax * ey - ay * ex) / (beams.directions[:, 0].take(b) * ey - beams.directions[:, 1].take(b) * ex)
         out[ok] = np.where(t > 0, t, np.inf)
     return out
