@@ -52,10 +52,10 @@ def crossings(beams: Beams, lines: np.ndarray, sight: Sight | None = None
         empty = np.empty(0)
         return empty.astype(np.int64), empty.astype(np.int64), empty, empty
     sight = sight if sight is not None else Sight(beams.origin, lines)
-    line, ray, offset, e = sight.pairs(beams.angles)
-    across = np.abs(cross(e, beams.directions[ray]))
+    line, ray, offset, ex, ey = sight.pairs(beams.angles)
+    across = np.abs(ex * beams.directions[:, 1].take(ray) - ey * beams.directions[:, 0].take(ray))
     with np.errstate(divide="ignore", invalid="ignore"):
-        return line, ray, np.abs(offset) / across, across / np.hypot(e[:, 0], e[:, 1])
+        return line, ray, np.abs(offset) / across, across / np.hypot(ex, ey)
 
 
 def clean_beams(scan: LaserScan) -> Beams | None:

@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from ..vectors import point_segment_distances
-from .geometry import cross, dot, trues
+from .geometry import cross, trues
 
 TWO_PI = 2 * math.pi
 
@@ -29,16 +29,16 @@ def visible(p: np.ndarray, targets: np.ndarray, lines: np.ndarray, max_distance:
     :class:`Sight` of these lines from ``p``, saves working it out again."""
     p = np.asarray(p, dtype=float).reshape(2)
     targets = np.asarray(targets, dtype=float).reshape(-1, 2)
-    rel = targets - p
+    rx, ry = targets[:, 0] - p[0], targets[:, 1] - p[1]
     out = trues(len(targets))
     if max_distance is not None:
-        out &= dot(rel, rel) <= max_distance * max_distance
+        out &= rx * rx + ry * ry <= max_distance * max_distance
     if not len(lines) or not out.any():
         return out
     sight = sight if sight is not None else Sight(p, lines)
     among = sight.within(max_distance) if max_distance is not None else None
-    _, tgt, offset, e = sight.pairs(np.arctan2(rel[:, 1], rel[:, 0]), among)
-    hidden = np.abs(offset) < np.abs(cross(e, rel[tgt]))
+    _, tgt, offset, ex, ey = sight.pairs(np.arctan2(ry, rx), among)
+    hidden = np.abs(offset) < np.abs(ex * ry.take(tgt) - ey * rx.take(tgt))
     out[tgt[hidden]] = False
     return out
 
@@ -57,13 +57,14 @@ class Sight:
     def __init__(self, p: np.ndarray, lines: np.ndarray):
         self.p = np.asarray(p, dtype=float).reshape(2)
         self.lines = np.asarray(lines, dtype=float).reshape(-1, 4)
-        a, b = self.lines[:, :2] - self.p, self.lines[:, 2:] - self.p
-        self.e = e = b - a
-        self.offset = offset = cross(a, e)  # |offset| / |e| is the distance from p to the line
-        useful = (np.abs(offset) > 1e-9 * np.maximum(np.hypot(e[:, 0], e[:, 1]), 1e-12)).nonzero()[0]
-        a, b = a[useful], b[useful]
-        ang_a = np.mod(np.arctan2(a[:, 1], a[:, 0]), TWO_PI)
-        span = np.mod(np.arctan2(b[:, 1], b[:, 0]) - ang_a, TWO_PI)
+        px, py = self.p
+        ax, ay = self.lines[:, 0] - px, self.lines[:, 1] - py
+        bx, by = self.lines[:, 2] - px, self.lines[:, 3] - py
+        self.ex, self.ey = ex, ey = bx - ax, by - ay
+        self.offset = offset = ax * ey - ay * ex  # |offset| / |e| is the distance from p to the line
+        useful = (np.abs(offset) > 1e-9 * np.maximum(np.hypot(ex, ey), 1e-12)).nonzero()[0]
+        ang_a = np.mod(np.arctan2(ay.take(useful), ax.take(useful)), TWO_PI)
+        span = np.mod(np.arctan2(by.take(useful), bx.take(useful)) - ang_a, TWO_PI)
         ccw = span <= math.pi
         lo = np.where(ccw, ang_a, np.mod(ang_a + span, TWO_PI))
         hi = lo + np.where(ccw, span, TWO_PI - span)
@@ -84,8 +85,8 @@ class Sight:
         lines (of those ``among`` marks, if given), edge-on lines left out.
 
         Returns the line and ray indices, and per pair the line's ``offset`` = cross(a - p, b - a)
-        and direction ``e`` = b - a; the ray along unit ``d`` meets the line at distance
-        |offset| / |cross(e, d)| (m)."""
+        and the x and y of its direction ``e`` = b - a; the ray along unit ``d`` meets the line at
+        distance |offset| / |cross(e, d)| (m)."""
         bear = np.mod(bearings, TWO_PI)
         order = bear.argsort(kind="stable")
         line, lo, hi = self._line, self._lo, self._hi
@@ -94,7 +95,7 @@ class Sight:
             line, lo, hi = line[keep], lo[keep], hi[keep]
         which, pos = _in_intervals(bear[order], lo, hi)
         line = line[which]
-        return line, order[pos], self.offset[line], self.e[line]
+        return line, order[pos], self.offset.take(line), self.ex.take(line), self.ey.take(line)
 
 
 def segment_crossings(a: np.ndarray, b: np.ndarray, lines: np.ndarray, merge: float = 0.0) -> np.ndarray:
