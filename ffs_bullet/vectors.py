@@ -17,9 +17,13 @@ def unit(v: np.ndarray) -> np.ndarray:
 def unit_vectors(points: np.ndarray, origin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(U, r): unit vectors (n, 2) from ``origin`` to each of ``points`` and the distances r (n,)
     in m; U = 0 where r = 0."""
-    d = np.asarray(points, dtype=float) - origin
-    r = np.hypot(d[:, 0], d[:, 1])
-    return d / np.where(r > 0, r, 1.0)[:, None], r
+    points = np.asarray(points, dtype=float)
+    dx, dy = points[:, 0] - origin[0], points[:, 1] - origin[1]
+    r = np.hypot(dx, dy)
+    scale = np.where(r > 0, r, 1.0)
+    u = np.empty((len(r), 2))
+    u[:, 0], u[:, 1] = dx / scale, dy / scale  # x and y columns: no (n, 2) broadcasting
+    return u, r
 
 
 def point_segment_distances(points: np.ndarray, segments: np.ndarray) -> np.ndarray:

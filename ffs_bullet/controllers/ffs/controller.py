@@ -42,7 +42,7 @@ import numpy as np
 from ...errors import InputError
 from ...mapping import LineMap, MappingConfig, cell_indices
 from ...mapping.cells import insert_sorted
-from ...mapping.geometry import dot
+from ...mapping.geometry import columns
 from ...motion.paths import heading_along
 from ...observation import Decision, Observation
 from ...vectors import nearest_segment_distance, unit
@@ -149,12 +149,12 @@ class FFSController(Controller):
 
         cal = self.task.calibration
         places = self._places_around(here, max(p.eta1, p.eta2))
-        p_star = mean_power(here, self.memory.positions[places], self.memory.readings[places], p.eta1)
+        p_star = mean_power(here, self.memory.positions.take(places, axis=0), self.memory.readings[places], p.eta1)
         g_hat = unit(self.memory.gradient(p.eta2, among=places))
         d_hat = distance_lower_bound(p_star, cal.p0_dbm, cal.d0, p.eps_hat)
         centres, ids = self.map.detected_cells(p.cell_size)
         in_d = self._discard(here, centres, ids, d_hat)
-        decision = self._force_step(here, centres[~in_d], ids, d_hat, g_hat)
+        decision = self._force_step(here, centres.compress(~in_d, axis=0), ids, d_hat, g_hat)
         if decision is None and p.restart and len(self.discarded):
             self.discarded = np.empty(0, dtype=np.int64)  # nothing left: forget D and search again
             self._given_up.clear()
@@ -172,11 +172,12 @@ class FFSController(Controller):
         taken behind a wall (through a doorway, in the next room) tells about another
         propagation path, and it would drag P* down and d_hat past the true distance, or bend
         the gradient."""
-        d = self.memory.positions - here
-        near = (dot(d, d) < radius * radius).nonzero()[0]
+        xy = self.memory.positions
+        dx, dy = xy[:, 0] - here[0], xy[:, 1] - here[1]
+        near = (dx * dx + dy * dy < radius * radius).nonzero()[0]
         if not self.params.seen_readings:
             return near
-        return near[self.map.visible_from(here, self.memory.positions[near])]
+        return near[self.map.visible_from(here, xy.take(near, axis=0))]
 
     def _force_step(self, here: np.ndarray, candidate: np.ndarray, ids: np.ndarray, d_hat: float,
                     g_hat: np.ndarray) -> Decision | None:
@@ -272,14 +273,14 @@ class FFSController(Controller):
             best = (key <= np.partition(key, k - 1)[k - 1]).nonzero()[0]
             batch = best[key[best].argsort(kind="stable")][:k]
             batch = batch[np.isfinite(scores[batch])]
-            room = nearest_segment_distance(choices[batch], self.map.lines) >= self.task.robot_radius
+            room = nearest_segment_distance(choices.take(batch, axis=0), self.map.lines) >= self.task.robot_radius
             if room.any():
                 return int(batch[room.argmax()])
         order = (-scores).argsort(kind="stable")
         order = order[np.isfinite(scores[order])]
         for start in range(0, len(order), ROOM_CHECK_BATCH):
             batch = order[start:start + ROOM_CHECK_BATCH]
-            room = nearest_segment_distance(choices[batch], self.map.lines) >= self.task.robot_radius
+            room = nearest_segment_distance(choices.take(batch, axis=0), self.map.lines) >= self.task.robot_radius
             if room.any():
                 return int(batch[room.argmax()])
         return int(order[0])
@@ -335,13 +336,14 @@ class FFSController(Controller):
         in_d = in_sorted(ids, self.discarded)
         if d_hat <= 0 or len(ids) == 0:
             return in_d
-        d = centres - here
-        r2 = dot(d, d)
+        dx, dy = centres[:, 0] - here[0], centres[:, 1] - here[1]
+        r2 = dx * dx + dy * dy
         near = ((r2 < d_hat * d_hat) & ~in_d).nonzero()[0]
         if not len(near):
             return in_d
         short = np.maximum(0.0, 1.0 - 0.5 * self.params.cell_size / np.sqrt(r2[near]))
-        seen = near[self.map.visible_from(here, here + d[near] * short[:, None], max_distance=d_hat)]
+        points = columns(here[0] + dx[near] * short, here[1] + dy[near] * short)
+        seen = near[self.map.visible_from(here, points, max_distance=d_hat)]
         if len(seen):
             self.discarded = insert_sorted(self.discarded, ids[seen])[0]  # ascending, none in D yet
             in_d[seen] = True
