@@ -92,13 +92,13 @@ class CellGrid:
         if not len(segments):
             return
         count = (segment_lengths(segments) * (2.0 / self.size)).astype(np.int64) + 2
-        seg = segments.repeat(count, axis=0)
+        seg = np.arange(len(segments)).repeat(count)
         t = (np.arange(len(seg)) - (count.cumsum() - count).repeat(count)) / (count - 1).repeat(count)
-        xy = seg[:, :2] + (seg[:, 2:] - seg[:, :2]) * t[:, None]
-        ij = np.floor(xy / self.size).astype(np.int64)
-        lo, hi = ij.min(axis=0), ij.max(axis=0)
-        self._grow(int(lo[0]), int(hi[0]), int(lo[1]), int(hi[1]))
-        self.mask[ij[:, 0] - self.i0, ij[:, 1] - self.j0] = True
+        x0, y0 = segments[:, 0].take(seg), segments[:, 1].take(seg)
+        i = np.floor((x0 + (segments[:, 2].take(seg) - x0) * t) / self.size).astype(np.int64)
+        j = np.floor((y0 + (segments[:, 3].take(seg) - y0) * t) / self.size).astype(np.int64)
+        self._grow(int(i.min()), int(i.max()), int(j.min()), int(j.max()))
+        self.mask[i - self.i0, j - self.j0] = True
         self._listed = False
 
     def near_marked(self, points: np.ndarray) -> np.ndarray:
@@ -176,5 +176,6 @@ def cut_segments(segments: np.ndarray, size: float) -> tuple[np.ndarray, np.ndar
     offsets = count.cumsum() - count
     k = np.arange(count.sum()) - offsets.repeat(count)
     frac = (k + 0.5) / count[seg]
-    a, b = segments[seg, :2], segments[seg, 2:]
-    return a + (b - a) * frac[:, None], length[seg] / count[seg]
+    x0, y0 = segments[:, 0].take(seg), segments[:, 1].take(seg)
+    centres = columns(x0 + (segments[:, 2].take(seg) - x0) * frac, y0 + (segments[:, 3].take(seg) - y0) * frac)
+    return centres, length[seg] / count[seg]
