@@ -108,8 +108,11 @@ def _disc_interval(rx, ry, ex, ey, eps):
 
 def _complement(n_edges: int, edge_id, lo, hi):
     """Uncovered (edge, t0, t1) pieces of [0, 1] on every edge given covered intervals."""
-    order = np.lexsort((lo, edge_id))
-    edge_id, lo, hi = edge_id[order], lo[order], hi[order]
+    # by edge, then by start (they usually come so: the sort only when not)
+    step = edge_id[1:] - edge_id[:-1]
+    if not ((step > 0) | ((step == 0) & (lo[1:] >= lo[:-1]))).all():
+        order = np.lexsort((lo, edge_id))
+        edge_id, lo, hi = edge_id[order], lo[order], hi[order]
     reach = np.maximum.accumulate(hi + 2.0 * edge_id) - 2.0 * edge_id if len(hi) else hi
     first = trues(len(edge_id))
     first[1:] = edge_id[1:] != edge_id[:-1]
@@ -123,7 +126,9 @@ def _complement(n_edges: int, edge_id, lo, hi):
     pe = np.concatenate([edge_id[gap], edge_id[tail], bare])
     t0 = np.concatenate([before[gap], reach[tail], np.zeros(len(bare))])
     t1 = np.concatenate([lo[gap], np.ones(tail.sum() + len(bare))])
-    order = np.lexsort((t0, pe))
+    # by edge, then by start: within an edge the gaps come in order and its tail after them,
+    # so a stable sort by edge alone orders them as a sort by (edge, start) would
+    order = pe.argsort(kind="stable")
     return pe[order], t0[order], t1[order]
 
 
