@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..observation import LaserScan
-from .geometry import columns, cross
+from .geometry import columns
 from .visibility import Sight
 
 
@@ -75,7 +75,8 @@ def clean_beams(scan: LaserScan) -> Beams | None:
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(yaw) and math.isfinite(max_range)):
         return None
     keep = np.isfinite(angles)
-    angles, ranges, hit = angles[keep], ranges[keep], hit[keep]
+    if not keep.all():
+        angles, ranges, hit = angles[keep], ranges[keep], hit[keep]
     bad = ~np.isfinite(ranges)
     ranges = np.minimum(np.maximum(np.where(bad, 0.0, ranges), 0.0), max(max_range, 0.0))
     hit = hit & ~bad
@@ -84,24 +85,25 @@ def clean_beams(scan: LaserScan) -> Beams | None:
     world, ranges, hit = world[order], ranges[order], hit[order]
     if len(world) < 3:
         return None
-    distinct = np.concatenate(([True], world[1:] - world[:-1] > 1e-9))
-    world, ranges, hit = world[distinct], ranges[distinct], hit[distinct]
-    if len(world) < 3:
-        return None
+    distinct = world[1:] - world[:-1] > 1e-9
+    if not distinct.all():
+        distinct = np.concatenate(([True], distinct))
+        world, ranges, hit = world[distinct], ranges[distinct], hit[distinct]
+        if len(world) < 3:
+            return None
     n = len(world)
     gaps = np.concatenate([world[1:], [world[0] + 2 * math.pi]]) - world
     widest = int(gaps.argmax())
     first = (widest + 1) % n
-    if first:
-        idx = np.arange(first, first + n) % n
-        world = world[idx] + np.where(idx < first, 2 * math.pi, 0.0)
-        ranges, hit = ranges[idx], hit[idx]
+    if first:  # rotate to start after the widest gap, the beams before it a turn further on
+        world = np.concatenate([world[first:], world[:first] + 2 * math.pi])
+        ranges, hit = np.concatenate([ranges[first:], ranges[:first]]), np.concatenate([hit[first:], hit[:first]])
     full = bool(gaps[widest] < math.pi and gaps[widest] <= 2.5 * (2 * math.pi / n))
     step = 2 * math.pi / n if full else (world[-1] - world[0]) / (n - 1)
     origin = np.array([x, y])
-    directions = columns(np.cos(world), np.sin(world))
+    cos, sin = np.cos(world), np.sin(world)
     return Beams(origin=origin, angles=world, ranges=ranges, hit=hit, max_range=max_range, full=full, step=step,
-                 directions=directions, points=origin + ranges[:, None] * directions)
+                 directions=columns(cos, sin), points=columns(x + ranges * cos, y + ranges * sin))
 
 
 #: Longest run of consecutive beams without a return that :func:`fill_dropouts` reads as lost returns.
@@ -130,14 +132,21 @@ def fill_dropouts(beams: Beams, gap: float) -> Beams:
     before = hits[:len(after)]
     gaps = beams.points[after % n] - beams.points[before]
     short = (after - before - 1 <= DROPOUT_RUN) & (after - before > 1) & (np.hypot(gaps[:, 0], gaps[:, 1]) < gap)
-    for a, b in zip(before[short], after[short]):
-        p, q = beams.points[a], beams.points[b % n]
-        lost = np.arange(a + 1, b) % n
-        chord = q - p
+    a, b = before[short], after[short]
+    if len(a):
+        # every lost beam of every such run, with the chord between the run's two hits
+        count = b - a - 1
+        run = np.arange(len(a)).repeat(count)
+        lost = (a.repeat(count) + 1 + np.arange(count.sum()) - (count.cumsum() - count).repeat(count)) % n
+        px, py = beams.points[:, 0].take(a), beams.points[:, 1].take(a)
+        cx, cy = beams.points[:, 0].take(b % n) - px, beams.points[:, 1].take(b % n) - py
+        offset = (px - beams.origin[0]) * cy - (py - beams.origin[1]) * cx
+        cx, cy = cx.take(run), cy.take(run)
         with np.errstate(divide="ignore", invalid="ignore"):
-            t = cross(p - beams.origin, chord) / cross(beams.directions[lost], chord)
+            t = offset.take(run) / (beams.directions[:, 0].take(lost) * cy - beams.directions[:, 1].take(lost) * cx)
         ok = np.isfinite(t) & (t > 0) & (t <= beams.max_range)
         ranges[lost[ok]], new_hit[lost[ok]] = t[ok], True
     if (new_hit == hit).all():
         return beams
-    return replace(beams, ranges=ranges, hit=new_hit, points=beams.origin + ranges[:, None] * beams.directions)
+    points = columns(beams.origin[0] + ranges * beams.directions[:, 0], beams.origin[1] + ranges * beams.directions[:, 1])
+    return replace(beams, ranges=ranges, hit=new_hit, points=points)

@@ -143,3 +143,29 @@ def test_cut_segments_by_hand():
     centres, lengths = cut_segments(np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 0.1]]), 0.4)
     assert np.allclose(lengths, [1 / 3, 1 / 3, 1 / 3, 0.1])
     assert np.allclose(centres, [[1 / 6, 0], [0.5, 0], [5 / 6, 0], [0, 0.05]])
+
+
+def test_uncovered_pieces_of_edges_against_brute_force():
+    """_complement: the parts of [0, 1] on each edge outside its covered intervals, ordered by edge
+    and start, whether or not the intervals come sorted; checked against a dense sampling."""
+    from ffs_bullet.mapping.compensation import _complement
+
+    rng = np.random.default_rng(3)
+    for trial in range(40):
+        n_edges = int(rng.integers(1, 8))
+        k = int(rng.integers(0, 12))
+        edge = np.sort(rng.integers(0, n_edges, k))
+        lo = rng.uniform(-0.2, 1.0, k).round(2)  # rounded: equal starts and touching intervals occur
+        hi = np.minimum(lo + rng.uniform(0.01, 0.6, k).round(2), 1.0)
+        lo = np.maximum(lo, 0.0)
+        if trial % 2:  # intervals already by start within each edge
+            order = np.lexsort((lo, edge))
+            edge, lo, hi = edge[order], lo[order], hi[order]
+        pe, t0, t1 = _complement(n_edges, edge, lo, hi)
+        assert np.all((np.diff(pe) > 0) | ((np.diff(pe) == 0) & (np.diff(t0) >= 0)))
+        s = (np.arange(2000) + 0.5) / 2000
+        for e in range(n_edges):
+            covered = ((s[:, None] >= lo[edge == e]) & (s[:, None] <= hi[edge == e])).any(axis=1)
+            mine = (pe == e)
+            uncovered = ((s[:, None] > t0[mine]) & (s[:, None] < t1[mine])).any(axis=1)
+            assert np.array_equal(uncovered, ~covered), (trial, e)

@@ -163,3 +163,40 @@ def test_lost_returns_are_read_on_the_surface_and_openings_stay_open():
     # and it is the area the whole scan saw, not spikes through the walls where returns were lost
     assert m.detected.symmetric_difference(ref.detected).area < 0.01 * ref.detected.area
 
+
+
+def _dropouts_one_run_at_a_time(beams, gap):
+    """fill_dropouts as a loop over the runs of lost returns (the reference for the vectorised one)."""
+    hit, n = beams.hit, len(beams.hit)
+    ranges, new_hit = beams.ranges.copy(), hit.copy()
+    hits = hit.nonzero()[0]
+    after = np.concatenate([hits[1:], [hits[0] + n]]) if beams.full else hits[1:]
+    for a, b in zip(hits[:len(after)], after):
+        p, q = beams.points[a], beams.points[b % n]
+        if not (1 < b - a <= 4 and math.dist(p, q) < gap):
+            continue
+        for k in range(a + 1, b):
+            d = beams.directions[k % n]
+            chord = q - p
+            denominator = d[0] * chord[1] - d[1] * chord[0]
+            t = ((p[0] - beams.origin[0]) * chord[1] - (p[1] - beams.origin[1]) * chord[0]) / denominator \
+                if denominator else math.inf
+            if math.isfinite(t) and 0 < t <= beams.max_range:
+                ranges[k % n], new_hit[k % n] = t, True
+    return ranges, new_hit
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_lost_returns_are_filled_as_one_run_at_a_time_would(seed):
+    rng = np.random.default_rng(seed)
+    faces = np.array([[0, 0, 6, 0], [6, 0, 6, 4], [6, 4, 0, 4], [0, 4, 0, 0]], float)
+    whole = synthetic_scan(faces, (3.0 + rng.uniform(-1, 1), 2.0 + rng.uniform(-1, 1), rng.uniform(-3, 3)))
+    lost = rng.random(360) < 0.25  # runs of every length, some across the scan's wrap
+    lost[[0, 359]] = seed % 2 == 0
+    faulty = replace(whole, ranges=np.where(lost, 10.0, whole.ranges), hit=whole.hit & ~lost)
+    beams = clean_beams(faulty)
+    filled = fill_dropouts(beams, gap=0.5)
+    ranges, hit = _dropouts_one_run_at_a_time(beams, 0.5)
+    assert (filled.hit != beams.hit).any()
+    assert np.array_equal(filled.hit, hit)
+    assert np.array_equal(filled.ranges, ranges)
