@@ -6,7 +6,7 @@ observations to a fresh controller of the code as it is now, times each decision
 this process) and compares the decisions with the stored ones (heading, step, target, mode and
 info, to 1e-9). A change that leaves FFS's decisions the same replays with 0 differences.
 
-    python scripts/ffs_decisions.py capture FILE [--world steinman6] [--sources A,B,C] [--seeds 1,2,3]
+    python scripts/ffs_decisions.py capture FILE [--world steinman6] [--sources A,B,C] [--seeds 1,2,3] [--controller ffs]
     python scripts/ffs_decisions.py replay FILE [--repeat 3] [--parts | --profile]
 
 ``--parts`` adds the CPU time of each part of a decision (ms per decision and share, nested
@@ -23,17 +23,21 @@ import statistics
 import time
 
 import numpy as np
+import shapely
 
 from ffs_bullet.controllers import controller_class
 from ffs_bullet.experiments.trial import TrialSpec, run_trial
 
 
 def map_digest(controller) -> dict:
-    """Digests of the controller's map (L_k, B_k, the cells of S_k and of B_k) and of D: equal
-    digests mean the map was built bit for bit alike."""
-    m, size = controller.map, controller.params.cell_size
-    parts = {"lines": m.lines, "compensation": m.compensation, "cells": m.detected_cells(size)[1],
-             "bcells": m.compensation_cells(size)[0], "discarded": controller.discarded}
+    """Digests of the controller's map (L_k, S_k's vertices, B_k, the cells of S_k and of B_k)
+    and of FFS's D: equal digests mean the map was built bit for bit alike. Any controller with
+    a :class:`~ffs_bullet.mapping.LineMap` as ``map`` (FFS, bayes) can be captured."""
+    m, size = controller.map, getattr(controller.params, "cell_size", 0.2)
+    parts = {"lines": m.lines, "detected": shapely.get_coordinates(m.detected), "compensation": m.compensation,
+             "cells": m.detected_cells(size)[1], "bcells": m.compensation_cells(size)[0]}
+    if hasattr(controller, "discarded"):
+        parts["discarded"] = controller.discarded
     return {k: hashlib.sha1(np.ascontiguousarray(v).tobytes()).hexdigest() for k, v in parts.items()}
 
 

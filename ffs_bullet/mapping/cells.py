@@ -54,9 +54,9 @@ class CellGrid:
         self.size = float(size)
         self.mask = np.zeros((0, 0), dtype=bool)
         self.i0 = self.j0 = 0
-        # the marked cells' ids (ascending) and centres, kept up to date by :meth:`add`
+        # the marked cells' ids (ascending) and their centres' x and y, kept up to date by :meth:`add`
         self._ids = np.empty(0, dtype=np.int64)
-        self._centres = np.empty((0, 2))
+        self._x = self._y = np.empty(0)
         self._listed = True
 
     def _window(self, bounds) -> tuple[slice, slice, np.ndarray] | None:
@@ -140,14 +140,12 @@ class CellGrid:
             return
         ii, jj = np.divmod(free, sub.shape[1])
         i, j = ii + base[0], jj + base[1]
-        centres = columns((i + 0.5) * self.size, (j + 0.5) * self.size)
-        inside = contains(centres)
+        x, y = (i + 0.5) * self.size, (j + 0.5) * self.size
+        inside = contains(columns(x, y))
         sub[ii[inside], jj[inside]] = True
         if self._listed and inside.any():
             self._ids, at, old = insert_sorted(self._ids, cell_ids(i[inside], j[inside]))
-            merged = np.empty((len(old), 2))
-            merged[at], merged[old] = centres[inside], self._centres
-            self._centres = merged
+            self._x, self._y = _merged(self._x, x[inside], at, old), _merged(self._y, y[inside], at, old)
 
     def add_area(self, area) -> None:
         """Mark the cells whose centres lie in a shapely polygonal ``area``."""
@@ -161,10 +159,17 @@ class CellGrid:
         if not self._listed:
             ii, jj = np.nonzero(self.mask)
             i, j = ii + self.i0, jj + self.j0
-            self._centres = columns((i + 0.5) * self.size, (j + 0.5) * self.size)
+            self._x, self._y = (i + 0.5) * self.size, (j + 0.5) * self.size
             self._ids = cell_ids(i, j)
             self._listed = True
-        return self._centres.copy(), self._ids.copy()
+        return columns(self._x, self._y), self._ids.copy()
+
+
+def _merged(old_values: np.ndarray, new_values: np.ndarray, at: np.ndarray, old: np.ndarray) -> np.ndarray:
+    """``old_values`` and ``new_values`` (1-D) interleaved as :func:`insert_sorted` placed them."""
+    out = np.empty(len(old))
+    out[at], out[old] = new_values, old_values
+    return out
 
 
 def cut_segments(segments: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:
