@@ -139,11 +139,14 @@ def _uncovered(edges: np.ndarray, piece_edge, t0, t1, surface: CellGrid):
     ax, ay, ex, ey = _starts_and_steps(edges, piece_edge)
     length = (t1 - t0) * np.hypot(ex, ey)
     count = np.maximum(np.ceil(length / (surface.size / 2)), 1).astype(np.int64)
+    start = count.cumsum() - count
     piece = np.arange(len(count)).repeat(count)
-    k = np.arange(count.sum()) - (count.cumsum() - count).repeat(count)
-    span = (t1 - t0)[piece] / count[piece]
-    lo = np.where(k == 0, t0[piece], t0[piece] + span * k)
-    hi = np.where(k == count[piece] - 1, t1[piece], t0[piece] + span * (k + 1))
+    k = np.arange(len(piece)) - start.repeat(count)
+    lo = t0[piece] + ((t1 - t0) / count)[piece] * k  # part k of a piece starts at t0 + k span
+    lo[start] = t0
+    hi = np.empty(len(lo))  # and ends where the next starts, the last at t1
+    hi[:-1] = lo[1:]
+    hi[start + count - 1] = t1
     mid = 0.5 * (lo + hi)
     keep = (~surface.near_marked_xy(ax[piece] + ex[piece] * mid, ay[piece] + ey[piece] * mid)).nonzero()[0]
     first = trues(len(keep))
