@@ -230,7 +230,8 @@ class FFSController(Controller):
         p = self.params
         scores = target_scores(choices, here, g, p.tau_G, p.cell_size, floor)
         if len(self._given_up) and len(choices):
-            near = np.hypot(*(choices[:, None, :] - np.asarray(self._given_up)[None]).transpose(2, 0, 1)).min(axis=1)
+            gx, gy = np.asarray(self._given_up).T
+            near = np.hypot(choices[:, 0, None] - gx, choices[:, 1, None] - gy).min(axis=1)
             scores[near < 2 * p.cell_size] = -np.inf
         if not len(scores) or not np.isfinite(scores).any():
             self._target = None
@@ -238,7 +239,7 @@ class FFSController(Controller):
         best = self._best_with_room(choices, scores) if p.targets_with_room else int(scores.argmax())
         last = self._target
         if last is not None and last[0] == mode:
-            gap = np.hypot(*(choices - last[1]).T)
+            gap = np.hypot(choices[:, 0] - last[1][0], choices[:, 1] - last[1][1])
             k = int(gap.argmin())
             if gap[k] <= 2 * p.step_length and np.isfinite(scores[k]) and scores[k] * p.commitment >= scores[best]:
                 best = k
