@@ -6,7 +6,8 @@ observations to a fresh controller of the code as it is now, times each decision
 this process) and compares the decisions with the stored ones (heading, step, target, mode and
 info, to 1e-9). A change that leaves FFS's decisions the same replays with 0 differences.
 
-    python scripts/ffs_decisions.py capture FILE [--world steinman6] [--sources A,B,C] [--seeds 1,2,3] [--controller ffs]
+    python scripts/ffs_decisions.py capture FILE [--world steinman6] [--sources A,B,C] [--seeds 1,2,3]
+                                                 [--controller ffs]
     python scripts/ffs_decisions.py replay FILE [--repeat 3] [--parts | --profile]
 
 ``--parts`` adds the CPU time of each part of a decision (ms per decision and share, nested

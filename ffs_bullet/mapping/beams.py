@@ -148,5 +148,6 @@ def fill_dropouts(beams: Beams, gap: float) -> Beams:
         ranges[lost[ok]], new_hit[lost[ok]] = t[ok], True
     if (new_hit == hit).all():
         return beams
-    points = columns(beams.origin[0] + ranges * beams.directions[:, 0], beams.origin[1] + ranges * beams.directions[:, 1])
+    (ox, oy), d = beams.origin, beams.directions
+    points = columns(ox + ranges * d[:, 0], oy + ranges * d[:, 1])
     return replace(beams, ranges=ranges, hit=new_hit, points=points)

@@ -76,6 +76,7 @@ def extract_segments(points: np.ndarray, ranges: np.ndarray, angles: np.ndarray,
     good = (np.abs(t1 - t0) >= config.min_length) & (residual <= config.max_residual ** 2)
     return Extraction(moments.compress(good, axis=0), ends.compress(good, axis=0))
 
+
 def _grow(px, py, starts, stops, centre, direction, lo, hi, tol: float, reach: int):
     """Extend each interval over up to ``reach`` neighbouring points of its cluster [lo, hi] that
     lie within ``tol`` (m) of its line (the points a split left near a corner)."""
@@ -122,7 +123,8 @@ def _breaks(points, ranges, angles, hits, cyclic, config) -> np.ndarray:
     breaks[0] = True
     if cyclic and hits[0] + len(angles) - hits[-1] <= 2:
         wrap = angles[hits[0]] + 2 * np.pi - angles[hits[-1]]
-        breaks[0] = math.hypot(x[0] - x[-1], y[0] - y[-1]) > min(jump_limit(ranges[hits[-1]], wrap, config), config.passable_gap)
+        limit = min(jump_limit(ranges[hits[-1]], wrap, config), config.passable_gap)
+        breaks[0] = math.hypot(x[0] - x[-1], y[0] - y[-1]) > limit
     return breaks
 
 
