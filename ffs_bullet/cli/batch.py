@@ -71,6 +71,8 @@ def run(args) -> int:
     print(f"summary: {files['summary.json']}")
     print(f"tables: {files['table.md']}, {files['table.csv']}")
     print(f"histogram: {files['histogram.png']}")
+    if "ratio_by_kind.png" in files:
+        print(f"ratios by kind: {files['ratio_by_kind.png']}")
     return 0
 
 

@@ -51,13 +51,16 @@ def write_suite_study(folder: str | Path, batch: SuiteBatch, run: BatchRun) -> d
     """Write summary.json, ratio_by_kind.png, histogram.png, table.md and table.csv; the summary."""
     folder = Path(folder)
     summary = suite_report(batch, run, folder)
-    atomic_write(folder / "summary.json", json.dumps(summary, indent=2) + "\n")
+    ratios = REFERENCE in batch.controllers and len(batch.controllers) > 1
+    names = ("summary.json", "table.md", "table.csv", "histogram.png") + (("ratio_by_kind.png",) if ratios else ())
+    summary["files"] = {name: str((folder / name).resolve()) for name in names}
     atomic_write(folder / "histogram.png", histogram_png(run.rows, list(batch.controllers), batch.suite.name))
-    if REFERENCE in batch.controllers and len(batch.controllers) > 1:
+    if ratios:
         atomic_write(folder / "ratio_by_kind.png", ratio_png(batch, run.rows))
     table = table_rows(summary)
     atomic_write(folder / "table.csv", csv_text(table))
     atomic_write(folder / "table.md", markdown(summary, table))
+    atomic_write(folder / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary
 
 

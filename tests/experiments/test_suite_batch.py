@@ -72,8 +72,10 @@ def test_summary_keeps_the_batch_keys_and_adds_worlds_and_kinds(study):
         assert w["controllers"]["oracle"]["ci_ratio_oracle_median"] == 1.0
     assert summary["controllers"]["chemotaxis"]["trials"] == 6
     assert summary["kinds"]["hallway"]["controllers"]["chemotaxis"]["trials"] == 4
-    for name in ("summary.json", "ratio_by_kind.png", "histogram.png", "table.md", "table.csv"):
-        assert (tmp / "out" / name).stat().st_size > 0
+    names = {"summary.json", "ratio_by_kind.png", "histogram.png", "table.md", "table.csv"}
+    assert set(summary["files"]) == names
+    for name in names:
+        assert (tmp / "out" / name).stat().st_size > 0 and summary["files"][name] == str((tmp / "out" / name).resolve())
     assert "| hallway | chemotaxis |" in (tmp / "out" / "table.md").read_text()
 
 
@@ -109,3 +111,15 @@ def test_cli_suite_errors(capsys, tmp_path):
     assert "unknown suite 'papre' (did you mean 'paper'?)" in capsys.readouterr().err
     assert main(["batch", "--suite", "paper", "--world", "office", "--out", str(tmp_path)]) == 2
     assert "leave --world and --source out" in capsys.readouterr().err
+
+
+def test_cli_suite_batch_says_where_it_wrote_its_files(capsys, tmp_path):
+    shutil.copy(SUITES_DIR.parent / "corridor.yaml", tmp_path / "mine.yaml")
+    (tmp_path / "one.yaml").write_text("name: one\nworlds:\n  - {world: mine.yaml, sources: [A]}\n")
+    out = tmp_path / "out"
+    assert main(["batch", "--suite", str(tmp_path / "one.yaml"), "--controllers", "oracle", "--trials", "1",
+                 "--workers", "1", "--physics-hz", "60", "--out", str(out), "--no-progress"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[-3:] == [f"summary: {out.resolve() / 'summary.json'}",
+                          f"tables: {out.resolve() / 'table.md'}, {out.resolve() / 'table.csv'}",
+                          f"histogram: {out.resolve() / 'histogram.png'}"]
