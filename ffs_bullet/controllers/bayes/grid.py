@@ -4,11 +4,13 @@ Cell (i, j) of side ``size`` (m) covers [i size, (i + 1) size) x [j size, (j + 1
 mapping layer's cells do (:mod:`ffs_bullet.mapping.cells`), so the detected cells of S_k index
 it directly. A :class:`Window` is the block of cells i0 <= i < i0 + ni, j0 <= j < j0 + nj held
 in flat arrays (row-major, flat index (i - i0) nj + (j - j0)). What the map says about each cell
-(:func:`map_layers`): a line of L_k runs through it (``blocked``), the laser saw it free
-(``known``), it keeps the robot's radius from every line (``roomy``), it can be reached from the
-robot's cell without crossing a line (``reachable``, 4-connected, so a line drawn as an
-8-connected chain of cells closes the way) and it is a frontier: a reachable known cell next to
-a reachable unknown one (Yamauchi's frontier cells). Pure numpy and scipy; never reads the world.
+(:func:`map_layers`): a line of L_k, or S_k's boundary along a surface the laser saw off the lines
+(:mod:`.surfaces`), runs through it (``blocked``), the laser saw it free (``known``), it keeps
+the robot's radius from every line (``roomy``), it can be reached from the robot's cell without
+crossing a blocked one (``reachable``, 4-connected, so a line drawn as an 8-connected chain of
+cells closes the way) and it is a frontier: a reachable known cell next to a reachable unknown
+one (Yamauchi's frontier cells), so only where the views ended in the open, not along walls
+seen at grazing incidence. Pure numpy and scipy; never reads the world.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from scipy import ndimage
 from ...mapping import cell_indices
 from ...mapping.cells import CellGrid
 from ...vectors import nearest_segment_distance
+from .surfaces import surface_cells
 
 _FOUR = ndimage.generate_binary_structure(2, 1)
 #: How much (in cells) shorter than mapped a line's ends are drawn in the blocked layer.
@@ -116,7 +119,7 @@ def map_layers(window: Window, line_map, here: np.ndarray, clearance: float) -> 
     the robot at ``here`` (m); ``clearance`` (m) is the least distance of a roomy cell's centre
     from every line."""
     lines = line_map.lines
-    blocked = line_cells(window, lines)
+    blocked = line_cells(window, lines) | surface_cells(window, line_map, END_SLACK)
     known = np.zeros(window.count, dtype=bool)
     _, ids = line_map.detected_cells(window.size)
     if len(ids):
