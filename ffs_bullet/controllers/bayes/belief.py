@@ -2,9 +2,9 @@
 
 The prior is uniform over where the source could be as far as the robot knows: the cells the
 laser saw free, and with a lower density the cells it has not seen but could reach without
-crossing a mapped line: ``unknown_prior`` within ``margin`` of the seen cells, and beyond a
+crossing a blocked cell (a mapped line or a seen wall, :mod:`.grid`): ``unknown_prior`` within ``margin`` of the seen cells, and beyond a
 frontier ``unknown_prior`` exp(-d / ``frontier_decay``) up to d = ``frontier_reach``, d the
-distance from the nearest frontier cell through cells no mapped line runs through (4-connected
+distance from the nearest frontier cell through unblocked cells (4-connected
 steps, so a little longer than the straight line). Space beyond the frontiers keeps its mass
 until the map closes it off (a corridor that runs on beyond the laser's range may hold the
 source far down it), but the farther from where the robot could enter it, the less: to hold
@@ -75,8 +75,8 @@ class Discs:
 
 def log_prior(window: Window, layers: MapLayers, visited: np.ndarray, margin: float, frontier_reach: float,
               unknown_prior: float, frontier_decay: float = math.inf) -> np.ndarray:
-    """Log prior density (flat; -inf where the source cannot be) of the module docstring. A cell
-    a mapped line runs through holds free space on one side of the line: it counts like unseen
+    """Log prior density (flat; -inf where the source cannot be) of the module docstring. A blocked
+    cell (a wall runs through it) holds free space on one side of the wall: it counts like unseen
     space when it borders a reachable cell (and is reached from a frontier like its neighbours)."""
     known = layers.known & layers.reachable
     beside = layers.blocked & ndimage.binary_dilation(layers.reachable.reshape(window.shape), structure=_FOUR).ravel()
