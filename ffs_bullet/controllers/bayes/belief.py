@@ -2,12 +2,12 @@
 
 The prior is uniform over where the source could be as far as the robot knows: the cells the
 laser saw free, and with a lower density the cells it has not seen but could reach without
-crossing a blocked cell (a mapped line or a seen wall, :mod:`.grid`): ``unknown_prior`` within ``margin`` of the seen cells, and beyond a
-frontier ``unknown_prior`` exp(-d / ``frontier_decay``) up to d = ``frontier_reach``, d the
-distance from the nearest frontier cell through unblocked cells (4-connected
-steps, so a little longer than the straight line). Space beyond the frontiers keeps its mass
-until the map closes it off (a corridor that runs on beyond the laser's range may hold the
-source far down it), but the farther from where the robot could enter it, the less: to hold
+crossing a blocked cell (a mapped line or a seen wall, :mod:`.grid`): ``unknown_prior`` within
+``margin`` of the seen cells, and beyond a frontier ``unknown_prior`` exp(-d / ``frontier_decay``)
+up to d = ``frontier_reach``, d the distance from the nearest frontier cell through unblocked
+cells (4-connected steps, so a little longer than the straight line). Space beyond the frontiers
+keeps its mass until the map closes it off (a corridor that runs on beyond the laser's range may
+hold the source far down it), but the farther from where the robot could enter it, the less: to hold
 the source, a place deep in unknown space needs all the unseen space on the way to be free as
 well, and unknown space behind a long mapped wall is reached only around the wall's end. Cells
 within ``visited_radius`` of a place the robot has been are excluded (the trial would have
