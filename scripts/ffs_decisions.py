@@ -38,6 +38,14 @@ def map_digest(controller) -> dict:
 
 
 def capture(path: str, world: str, sources, seeds, controller: str) -> None:
+    record(path, [TrialSpec(world=world, source=source, controller=controller, seed=seed)
+                  for source in sources for seed in seeds], map_digest)
+
+
+def record(path: str, specs, digest) -> None:
+    """Run the trials ``specs`` (one controller) and store, for each, its task, generator state,
+    observations, decisions and ``digest`` of the controller after each decision."""
+    controller = specs[0].controller
     cls = controller_class(controller)
     reset, decide = cls.reset, cls.decide
     trials: list[dict] = []
@@ -51,13 +59,12 @@ def capture(path: str, world: str, sources, seeds, controller: str) -> None:
         trials[-1]["observations"].append(pickle.dumps(obs))
         decision = decide(self, obs)
         trials[-1]["decisions"].append(decision)
-        trials[-1]["maps"].append(map_digest(self))
+        trials[-1]["maps"].append(digest(self))
         return decision
 
     cls.reset, cls.decide = recording_reset, recording_decide
-    for source in sources:
-        for seed in seeds:
-            run_trial(TrialSpec(world=world, source=source, controller=controller, seed=seed))
+    for spec in specs:
+        run_trial(spec)
     cls.reset, cls.decide = reset, decide
     with open(path, "wb") as f:
         pickle.dump({"controller": controller, "trials": trials}, f)
@@ -84,13 +91,13 @@ PARTS = (
 )
 
 
-def _time_parts(totals: dict) -> None:
-    """Wrap every part of :data:`PARTS` with a timer adding its CPU time to ``totals[label]``."""
+def _time_parts(totals: dict, parts=PARTS) -> None:
+    """Wrap every part of ``parts`` with a timer adding its CPU time to ``totals[label]``."""
     import importlib
 
     from profile_trial import timed  # the sibling script's timer (scripts/ is on sys.path when run)
 
-    for label, where, names, _ in PARTS:
+    for label, where, names, _ in parts:
         module, _, cls = where.partition(":")
         owner = importlib.import_module(module)
         owner = getattr(owner, cls) if cls else owner
@@ -118,7 +125,16 @@ def _differences(a, b, tol: float = 1e-9) -> list[str]:
     return out
 
 
-def replay(path: str, repeat: int, profile: bool, parts: bool = False) -> None:
+def _alike(x, y, tol: float = 1e-9) -> bool:
+    """Digests (strings) equal; arrays of the same shape equal to ``tol``."""
+    if isinstance(x, str) or isinstance(y, str):
+        return x == y
+    return x.shape == y.shape and np.allclose(x, y, rtol=0, atol=tol)
+
+
+def replay(path: str, repeat: int, profile: bool, parts: bool = False, digest=map_digest, table=PARTS) -> None:
+    """Replay the stored trials ``repeat`` times; ``digest`` is the one they were captured with
+    and ``table`` the parts ``parts`` times."""
     with open(path, "rb") as f:
         stored = pickle.load(f)
     cls = controller_class(stored["controller"])
@@ -130,7 +146,7 @@ def replay(path: str, repeat: int, profile: bool, parts: bool = False) -> None:
         runs.append((trial, [pickle.loads(o) for o in trial["observations"]]))
     totals: dict = {}
     if parts:
-        _time_parts(totals)
+        _time_parts(totals, table)
     profiler = None
     if profile:
         import cProfile
@@ -155,12 +171,12 @@ def replay(path: str, repeat: int, profile: bool, parts: bool = False) -> None:
                     times.append(dt)
                     diff = _differences(got, want)
                     if "maps" in trial:
-                        got_map, want_map = map_digest(ctl), trial["maps"][k]
-                        bad = [name for name in want_map if got_map[name] != want_map[name]]
+                        got_map, want_map = digest(ctl), trial["maps"][k]
+                        bad = [name for name in want_map if not _alike(got_map[name], want_map[name])]
                         if bad:
                             maps_differ += 1
                             if maps_differ <= 5:
-                                print(f"decision {k} of a trial: the map differs ({', '.join(bad)})")
+                                print(f"decision {k} of a trial: the state differs ({', '.join(bad)})")
                     if diff:
                         differ += 1
                         if differ <= 5:
@@ -169,13 +185,13 @@ def replay(path: str, repeat: int, profile: bool, parts: bool = False) -> None:
                     times[at] = min(times[at], dt)
                 at += 1
     n = len(times)
-    print(f"{n} decisions, {differ} differ, {maps_differ} with maps not bit for bit alike; CPU ms per decision: "
+    print(f"{n} decisions, {differ} differ, {maps_differ} with the state not alike; CPU ms per decision: "
           f"median {1000 * statistics.median(times):.3f}, mean {1000 * statistics.fmean(times):.3f}, "
           f"total {sum(times):.2f} s")
     if parts:
         decisions = max(1, repeat) * n
         print("| part | CPU ms per decision (mean) | share |\n|---|---:|---:|")
-        for label, _, _, depth in PARTS:
+        for label, _, _, depth in table:
             print(f"| {'- ' * depth}{label} | {1000 * totals[label] / decisions:.2f} | "
                   f"{100 * totals[label] / spent:.0f} % |")
         print(f"| **a decision** | {1000 * spent / decisions:.2f} | |")
