@@ -194,23 +194,36 @@ def unknown_lengths(window: Window, seen: np.ndarray, p: np.ndarray, bearing: np
     """Length (m) of the straight path from ``p`` to each target at ``bearing`` (rad) and
     ``distance`` (m) that runs through cells not ``seen`` (flat mask; cells outside the window
     count as not seen), by sectors of ``sector`` (rad): each sector's middle ray is sampled every
-    cell from ``p``, and a target takes its sector's unseen length up to its own range."""
+    cell from ``p`` (as far as its farthest target needs), and a target takes its sector's unseen
+    length up to its own range."""
     p = np.asarray(p, dtype=float).reshape(2)
     if not len(distance):
         return np.zeros(0)
     step = window.size
     sectors = int(math.ceil(2 * math.pi / sector))
     width = 2 * math.pi / sectors
-    samples = int(distance.max() / step) + 1
-    angle = (np.arange(sectors) + 0.5) * width
-    along = (np.arange(samples) + 0.5) * step
-    xy = p + along[None, :, None] * np.stack([np.cos(angle), np.sin(angle)], axis=1)[:, None, :]
-    at = window.cell_of(xy.reshape(-1, 2))
-    unseen = (at < 0) | ~seen[np.maximum(at, 0)]
-    before = np.cumsum(unseen.reshape(sectors, samples), axis=1) * step  # unseen length up to each sample
     own = np.minimum(np.floor(np.mod(bearing, 2 * math.pi) / width), sectors - 1).astype(np.int64)
     k = np.floor(distance / step - 0.5).astype(np.int64)  # the last sample short of the target
-    return np.where(k >= 0, before[own, np.maximum(k, 0)], 0.0)
+    need = np.zeros(sectors, dtype=np.int64)  # samples each sector's ray needs
+    np.maximum.at(need, own, k + 1)
+    ray = np.repeat(np.arange(sectors), need)
+    first = np.cumsum(need) - need  # each sector's first sample in the flat order
+    along = (np.arange(len(ray)) - first[ray] + 0.5) * step
+    angle = (np.arange(sectors) + 0.5) * width
+    unseen = ~_seen_at(window, seen, p[0] + along * np.cos(angle)[ray], p[1] + along * np.sin(angle)[ray])
+    before = np.zeros(len(ray) + 1, dtype=np.int64)  # unseen samples before each sample, all sectors
+    np.cumsum(unseen, out=before[1:])
+    start = first[own]
+    return (before[start + np.where(k >= 0, k + 1, 0)] - before[start]) * step
+
+
+def _seen_at(window: Window, seen: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Whether the cells holding the points (``x``, ``y``) in m are ``seen`` (flat mask; outside
+    the window: not seen)."""
+    i = np.floor(x / window.size).astype(np.int64) - window.i0
+    j = np.floor(y / window.size).astype(np.int64) - window.j0
+    inside = (i.astype(np.uint64) < window.ni) & (j.astype(np.uint64) < window.nj)  # negatives wrap to huge
+    return inside & seen[np.where(inside, i * window.nj + j, 0)]
 
 
 def unknown_along(window: Window, seen: np.ndarray, a: np.ndarray, b: np.ndarray, spacing: float) -> np.ndarray:

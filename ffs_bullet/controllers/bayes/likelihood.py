@@ -131,7 +131,8 @@ class Reading:
     """One observation: position ``xy`` (m), central reading ``z`` (dBm), the variance of its
     independent error ``var_own`` (dB^2); its nearest earlier observation ``parent`` (-1: none)
     with the conditional factor ``beta`` and standard deviation ``sd`` (dB) of its error; the
-    wall equivalents and log10(r / d0) to every cell of the window when it was last evaluated."""
+    wall equivalents, their loss (dB; (K or 1, cells), :meth:`LinkModel.wall_loss`) and
+    log10(r / d0) to every cell of the window when it was last evaluated."""
 
     xy: np.ndarray
     z: float
@@ -140,6 +141,7 @@ class Reading:
     beta: float = 0.0
     sd: float = 1.0
     walls: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.float32))
+    loss: np.ndarray = field(default_factory=lambda: np.empty((1, 0), dtype=np.float32))
     log_r: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=np.float32))
 
 
@@ -260,9 +262,10 @@ class Evidence:
         scored for the first ``upto`` observations, the others keep their scores."""
         where = window.index_in(self.window)  # each current cell's index in the new window
         for reading in self.readings[:upto]:
-            for name in ("walls", "log_r"):
-                moved = np.zeros(window.count, dtype=np.float32)
-                moved[where] = getattr(reading, name)
+            for name in ("walls", "loss", "log_r"):
+                kept = getattr(reading, name)
+                moved = np.zeros(kept.shape[:-1] + (window.count,), dtype=np.float32)
+                moved[..., where] = kept
                 setattr(reading, name, moved)
         fresh = np.ones(window.count, dtype=bool)
         fresh[where] = False
@@ -296,14 +299,14 @@ class Evidence:
         self._offset += best
         keep = self.scores.max(axis=0) >= -DEAD_NATS
         if not keep.all():
-            self.scores = np.ascontiguousarray(self.scores[:, keep])
+            self.scores = np.compress(keep, self.scores, axis=1)
             self.live = self.live[keep]
 
     def _term(self, reading: Reading, sight: Sight, cells: np.ndarray) -> np.ndarray:
         """The observation's log-density term (K, len(cells)) on the flat ``cells``, its walls
         and log distances computed now and kept (an earlier observation's are known on every cell
         still scored: the live cells only shrink between full evaluations)."""
-        centres = self.window.centres[cells]
+        centres = np.take(self.window.centres, cells, axis=0)
         rel = centres - reading.xy
         distance = np.hypot(rel[:, 0], rel[:, 1])
         bearing = np.arctan2(rel[:, 1], rel[:, 0])
@@ -311,12 +314,14 @@ class Evidence:
                                  unknown_lengths(self.window, sight.seen, reading.xy, bearing, distance))
         log_r = self.model.log_distance(distance.astype(np.float32))
         walls = walls.astype(np.float32)
+        loss = self.model.wall_loss(walls, np.float32)
         if len(reading.walls) != self.window.count:
             reading.walls = np.zeros(self.window.count, dtype=np.float32)
+            reading.loss = np.zeros((len(loss), self.window.count), dtype=np.float32)
             reading.log_r = np.zeros(self.window.count, dtype=np.float32)
         reading.walls[cells] = walls
+        reading.loss[:, cells] = loss
         reading.log_r[cells] = log_r
-        loss = self.model.wall_loss(walls, np.float32)
         z, share = reading.z, 1.0
         if reading.parent >= 0:
             parent = self.readings[reading.parent]
@@ -324,5 +329,5 @@ class Evidence:
             z -= reading.beta * parent.z
             share -= reading.beta
             log_r = log_r - beta * parent.log_r[cells]
-            loss = loss - beta * self.model.wall_loss(parent.walls[cells], np.float32)
+            loss = loss - beta * np.take(parent.loss, cells, axis=1)
         return self.model.log_density(self.model.residual(z, log_r, loss, share), reading.sd)
