@@ -127,15 +127,29 @@ def map_layers(window: Window, line_map, here: np.ndarray, clearance: float) -> 
     # a line runs within a quarter cell of the blocked cells, so a cell k cells from every blocked
     # one keeps (k - 3/4) cells from every line: only nearer cells need their distances
     ring = max(1, int(math.ceil(clearance / window.size + 0.75)) - 1)
-    near = ndimage.binary_dilation(blocked.reshape(window.shape), iterations=ring)
+    near = dilate(blocked.reshape(window.shape), ring)
     band = np.flatnonzero(near.ravel() & open_cells)
     if len(band) and len(lines):
-        roomy[band] = nearest_segment_distance(window.centres[band], lines) >= clearance
+        roomy[band] = nearest_segment_distance(np.take(window.centres, band, axis=0), lines) >= clearance
     known &= open_cells
     reachable = reachable_from(window, open_cells, here)
     unknown = (reachable & ~known).reshape(window.shape)
-    frontier = known & reachable & ndimage.binary_dilation(unknown, structure=_FOUR).ravel()
+    frontier = known & reachable & dilate(unknown).ravel()
     return MapLayers(blocked=blocked, known=known, roomy=roomy, reachable=reachable, frontier=frontier)
+
+
+def dilate(mask: np.ndarray, iterations: int = 1) -> np.ndarray:
+    """The cells of the 2-d bool ``mask`` and those within ``iterations`` 4-connected steps of
+    them (``scipy.ndimage.binary_dilation`` with the cross, outside the grid empty), by shifted ors."""
+    out = mask
+    for _ in range(iterations):
+        grown = out.copy()
+        grown[1:] |= out[:-1]
+        grown[:-1] |= out[1:]
+        grown[:, 1:] |= out[:, :-1]
+        grown[:, :-1] |= out[:, 1:]
+        out = grown
+    return out
 
 
 def line_cells(window: Window, lines: np.ndarray) -> np.ndarray:
