@@ -134,15 +134,21 @@ def _within(window: Window, cells: np.ndarray, distance: float) -> np.ndarray:
 
 def posterior(scores: np.ndarray, live: np.ndarray, prior: np.ndarray) -> np.ndarray | None:
     """The normalised joint belief (K, cells) from the evidence ``scores`` (K, len(live)) on the
-    flat cells ``live`` and the log prior (cells,); None when no live cell has prior mass."""
-    joint = scores + np.take(prior, live)[None, :]
-    best = float(joint.max()) if joint.size else -np.inf
+    flat cells ``live`` and the log prior (cells,); None when no live cell has prior mass. Only
+    the live cells of finite prior are exponentiated: the others hold no belief."""
+    on_live = np.take(prior, live)
+    possible = np.flatnonzero(np.isfinite(on_live))
+    if not len(possible):
+        return None
+    joint = np.take(scores, possible, axis=1) + np.take(on_live, possible)[None, :]
+    best = float(joint.max())
     if not math.isfinite(best):
         return None
     joint -= best
     np.exp(joint, out=joint)
     out = np.zeros((scores.shape[0], len(prior)))
+    cells = live[possible]
     for row, values in zip(out, joint):  # a row at a time: a 2-d scatter is slower
-        row[live] = values
+        row[cells] = values
     out /= out.sum()
     return out
