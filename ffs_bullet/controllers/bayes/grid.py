@@ -216,7 +216,7 @@ def unknown_lengths(window: Window, seen: np.ndarray, p: np.ndarray, bearing: np
     step = window.size
     sectors = int(math.ceil(2 * math.pi / sector))
     width = 2 * math.pi / sectors
-    own = np.minimum(np.floor(np.mod(bearing, 2 * math.pi) / width), sectors - 1).astype(np.int64)
+    own = np.minimum(np.floor(_turn(bearing) / width), sectors - 1).astype(np.int64)
     k = np.floor(distance / step - 0.5).astype(np.int64)  # the last sample short of the target
     need = np.zeros(sectors, dtype=np.int64)  # samples each sector's ray needs
     np.maximum.at(need, own, k + 1)
@@ -229,6 +229,16 @@ def unknown_lengths(window: Window, seen: np.ndarray, p: np.ndarray, bearing: np
     np.cumsum(unseen, out=before[1:])
     start = first[own]
     return (before[start + np.where(k >= 0, k + 1, 0)] - before[start]) * step
+
+
+def _turn(angle: np.ndarray) -> np.ndarray:
+    """``np.mod(angle, 2 pi)``: for angles in (-2 pi, 2 pi), as ``arctan2`` gives, the negative
+    ones plus 2 pi, which is what ``np.mod`` computes for them (but that -0.0 stays -0.0), at a
+    fraction of its time."""
+    turn = 2 * math.pi
+    if len(angle) and -turn < angle.min() and angle.max() < turn:
+        return np.where(angle < 0, angle + turn, angle)
+    return np.mod(angle, turn)
 
 
 def _seen_at(window: Window, seen: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
