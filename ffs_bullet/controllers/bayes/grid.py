@@ -259,7 +259,9 @@ def unknown_along(window: Window, seen: np.ndarray, a: np.ndarray, b: np.ndarray
     length = np.hypot(*(b - a).T)
     count = np.ceil(length / spacing).astype(np.int64) + 1
     segment = np.repeat(np.arange(len(a)), count)
-    t = (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count) + 0.5) / count[segment]
-    at = window.cell_of(a[segment] + t[:, None] * (b - a)[segment])
-    unseen = (at < 0) | ~seen[np.maximum(at, 0)]
+    t = (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count) + 0.5) / np.repeat(count, count)
+    d = b - a
+    x = np.take(a[:, 0], segment) + t * np.take(d[:, 0], segment)
+    y = np.take(a[:, 1], segment) + t * np.take(d[:, 1], segment)
+    unseen = ~_seen_at(window, seen, x, y)
     return np.bincount(segment, weights=unseen, minlength=len(a)) / count * length

@@ -102,7 +102,7 @@ def information(evidence: Evidence, joint: np.ndarray, cells: np.ndarray, target
     Student-t error enters with its variance, scale^2 dof / (dof - 2)."""
     model = evidence.model
     window = evidence.window
-    centres = window.centres[cells]
+    centres = np.take(window.centres, cells, axis=0)
     n, m = len(targets), len(cells)
     a = np.repeat(targets, m, axis=0)
     b = np.tile(centres, (n, 1))
@@ -111,14 +111,19 @@ def information(evidence: Evidence, joint: np.ndarray, cells: np.ndarray, target
     mean = model.mean_dbm(np.hypot(*(b - a).T), walls).reshape(-1, n, m)
     var = model.sigma_shadow ** 2 + np.asarray(var_own, dtype=float)
     parents = evidence.nearest(targets)
-    for k in np.unique(parents[parents >= 0]):
-        parent = evidence.readings[k]
+    known = np.unique(parents[parents >= 0])
+    readings = [evidence.readings[k] for k in known]
+    if readings:  # the parents' errors on the cells, all in one go: (K, parents, m)
+        xy = np.array([r.xy for r in readings])
+        distance = np.hypot(centres[None, :, 0] - xy[:, :1], centres[None, :, 1] - xy[:, 1:])
+        walls = np.array([r.walls[cells] for r in readings]).astype(float)
+        z = np.array([r.z for r in readings])
+        errors = z[None, :, None] - model.mean_dbm(distance.ravel(), walls.ravel()).reshape(-1, len(known), m)
+    for at, (k, parent) in enumerate(zip(known, readings)):
         mine = np.flatnonzero(parents == k)
         cov = np.array([model.shared(math.dist(targets[i], parent.xy)) for i in mine])
         var_parent = model.sigma_shadow ** 2 + parent.var_own
-        distance = np.hypot(centres[:, 0] - parent.xy[0], centres[:, 1] - parent.xy[1])
-        error = parent.z - model.mean_dbm(distance, parent.walls[cells].astype(float))
-        mean[:, mine, :] += (cov / var_parent)[None, :, None] * error[:, None, :]
+        mean[:, mine, :] += (cov / var_parent)[None, :, None] * errors[:, at, None, :]
         var[mine] -= cov * cov / var_parent
     var = var * (model.dof / (model.dof - 2.0) if model.dof > 2.5 else 5.0)
     cell_mass = joint.sum(axis=0)
