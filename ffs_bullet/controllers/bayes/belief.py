@@ -95,33 +95,26 @@ def frontier_distance(window: Window, frontier: np.ndarray, passable: np.ndarray
     """Distance (m; inf beyond ``reach``) of every cell from the nearest ``frontier`` cell in
     4-connected steps through ``passable`` cells (flat masks); a blocked cell next to a reached
     one is reached one step later (it holds free space on that side). A breadth-first search
-    by whole-grid steps on the grid padded by a reached border, so that a step to a neighbour
-    is a shift of the flat arrays: each step, the cells next to the last step's passable new
-    ones that are not reached yet are its new cells, and the unreached cells count one step more."""
+    that touches only each step's ring of new cells, on the grid padded by a reached border so
+    that a neighbour is an index offset."""
     ni, nj = window.shape
     width = nj + 2
+    out = np.full((ni + 2, width), np.inf)
+    out[[0, -1], :] = out[:, [0, -1]] = -1.0  # the border: never reached again
     open_ = np.zeros((ni + 2, width), dtype=bool)
     open_[1:-1, 1:-1] = passable.reshape(ni, nj)
-    open_ = open_.ravel()
-    front = np.pad(frontier.reshape(ni, nj), 1).ravel()
-    unreached = np.zeros((ni + 2, width), dtype=bool)
-    unreached[1:-1, 1:-1] = True
-    unreached = unreached.ravel() & ~front
-    depth = np.zeros(len(front), dtype=np.int64)  # steps each cell was not reached for
-    new = np.empty_like(front)
-    for _ in range(int(reach / window.size)):
-        if not front.any():
+    out, open_ = out.ravel(), open_.ravel()
+    ring = np.flatnonzero(np.pad(frontier.reshape(ni, nj), 1).ravel())
+    out[ring] = 0.0
+    steps = np.array([-width, width, -1, 1])
+    for step in range(1, int(reach / window.size) + 1):
+        if not len(ring):
             break
-        depth += unreached
-        new[:] = False
-        new[width:] |= front[:-width]
-        new[:-width] |= front[width:]
-        new[1:] |= front[:-1]
-        new[:-1] |= front[1:]
-        new &= unreached
-        unreached ^= new
-        front = new & open_
-    out = np.where(unreached, np.inf, depth * window.size)
+        near = (ring[:, None] + steps).ravel()
+        fresh = np.zeros(len(out), dtype=bool)
+        fresh[near[np.isinf(out[near])]] = True
+        out[fresh] = step * window.size
+        ring = np.flatnonzero(fresh & open_)
     return out.reshape(ni + 2, width)[1:-1, 1:-1].ravel()
 
 
