@@ -10,8 +10,8 @@ import pytest
 
 from scipy import ndimage
 
-from ffs_bullet.controllers.bayes.grid import (END_SLACK, Window, line_cells, map_layers, reachable_from, unknown_along,
-                                               unknown_lengths, window_around)
+from ffs_bullet.controllers.bayes.grid import (END_SLACK, Window, dilate, line_cells, map_layers, reachable_from,
+                                               unknown_along, unknown_lengths, window_around)
 from ffs_bullet.mapping import LineMap, synthetic_scan
 
 
@@ -189,3 +189,76 @@ def test_frontier_distance_is_the_breadth_first_distance_of_random_grids():
         reach = float(rng.uniform(0.0, 12.0))
         want = reference(ni, nj, frontier, passable, int(reach / 0.5)) * 0.5
         assert np.array_equal(frontier_distance(w, frontier, passable, reach), want)
+
+
+def _random_window(rng) -> Window:
+    size = float(rng.choice([0.2, 0.4, 0.5]))
+    return Window(size, int(rng.integers(-40, 40)), int(rng.integers(-40, 40)), int(rng.integers(1, 60)),
+                  int(rng.integers(1, 60)))
+
+
+def test_unknown_lengths_are_those_of_every_sector_ray_sampled_to_the_farthest_target():
+    # the reference samples each sector's middle ray every cell out to the farthest target and
+    # counts the unseen samples short of each target's range, point by point
+    rng = np.random.default_rng(11)
+    for _ in range(40):
+        w = _random_window(rng)
+        seen = rng.random(w.count) < rng.random()
+        lo = np.array(w.origin) - 3.0
+        p = rng.uniform(lo, lo + np.array(w.shape) * w.size + 6.0)
+        targets = w.centres[rng.integers(0, w.count, int(rng.integers(1, 60)))]
+        rel = targets - p
+        bearing, distance = np.arctan2(rel[:, 1], rel[:, 0]), np.hypot(rel[:, 0], rel[:, 1])
+        width = 2 * math.pi / 180
+        want = []
+        for b, d in zip(bearing, distance):
+            ray = (math.floor((b % (2 * math.pi)) / width) + 0.5) * width
+            along = (np.arange(math.floor(d / w.size - 0.5) + 1) + 0.5) * w.size
+            at = w.cell_of(np.column_stack([p[0] + along * math.cos(ray), p[1] + along * math.sin(ray)]))
+            want.append(((at < 0) | ~seen[np.maximum(at, 0)]).sum() * w.size)
+        assert np.array_equal(unknown_lengths(w, seen, p, bearing, distance), want)
+
+
+def test_unknown_along_counts_the_unseen_samples_of_each_segment():
+    rng = np.random.default_rng(12)
+    for _ in range(40):
+        w = _random_window(rng)
+        seen = rng.random(w.count) < rng.random()
+        lo = np.array(w.origin) - 2.0
+        hi = lo + np.array(w.shape) * w.size + 4.0
+        a, b = rng.uniform(lo, hi, (30, 2)), rng.uniform(lo, hi, (30, 2))
+        b[:3] = a[:3]  # zero length
+        spacing = float(rng.choice([0.3, 0.8]))
+        want = []
+        for u, v in zip(a, b):
+            length = math.dist(u, v)
+            count = math.ceil(length / spacing) + 1
+            at = w.cell_of(np.array([u + (s + 0.5) / count * (v - u) for s in range(count)]))
+            want.append(sum(k < 0 or not seen[k] for k in at) / count * length)
+        assert unknown_along(w, seen, a, b, spacing) == pytest.approx(want, rel=1e-12, abs=1e-12)
+
+
+def test_dilate_is_scipys_binary_dilation_with_the_cross():
+    rng = np.random.default_rng(13)
+    for _ in range(50):
+        mask = rng.random(tuple(int(v) for v in rng.integers(1, 30, 2))) < rng.uniform(0.0, 0.3)
+        steps = int(rng.integers(1, 4))
+        assert np.array_equal(dilate(mask, steps), ndimage.binary_dilation(mask, iterations=steps))
+
+
+def test_posterior_is_the_normalised_product_of_prior_and_evidence():
+    from ffs_bullet.controllers.bayes.belief import posterior
+
+    rng = np.random.default_rng(14)
+    for _ in range(40):
+        count, k = int(rng.integers(1, 400)), int(rng.integers(1, 5))
+        live = rng.permutation(rng.choice(count, int(rng.integers(1, count + 1)), replace=False))
+        scores = rng.normal(0.0, 20.0, (k, len(live))).astype(np.float32)
+        prior = np.where(rng.random(count) < rng.choice([0.3, 0.9]), -np.inf, rng.normal(0.0, 2.0, count))
+        dense = np.full((k, count), -np.inf)
+        dense[:, live] = scores.astype(float) + prior[live]
+        if np.isneginf(dense).all():
+            assert posterior(scores, live, prior) is None
+            continue
+        want = np.exp(dense - dense.max())
+        assert posterior(scores, live, prior) == pytest.approx(want / want.sum(), rel=1e-12, abs=1e-300)

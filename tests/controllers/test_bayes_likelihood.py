@@ -132,3 +132,5 @@ def test_a_grown_window_scores_its_new_cells_as_a_full_evaluation_would():
     direct.evaluate(big, sight[big])
     assert grown.window == big and len(grown.live) == big.count
     assert np.allclose(grown.total, direct.total, atol=1e-3)
+    for r in grown.readings:  # each keeps the loss of its walls on every cell scored, for those conditioned on it
+        assert np.array_equal(r.loss[:, grown.live], m.wall_loss(r.walls[grown.live], np.float32))

@@ -63,3 +63,29 @@ def test_information_is_highest_where_the_reading_tells_the_hypotheses_apart():
     assert 0.5 < mi[1] <= math.log(2) + 1e-6
     one = information(ev, np.array([[1.0]]), cells[:1], targets, sight, np.array([1.0, 1.0]))
     assert one == pytest.approx([0.0, 0.0], abs=1e-3)  # nothing to learn about a known source
+
+
+def test_each_target_is_conditioned_on_its_own_nearest_observation():
+    """Targets near different earlier observations get the information each would get alone
+    (its own parent's error, not another's), and the conditioning changes what a reading teaches."""
+    model = LinkModel(p0_dbm=-40.0, d0=1.0, exponents=(2.0, 3.0), wall_losses=(5.0, 5.0), height=0.5,
+                      sigma_shadow=4.0, corr_length=3.0, sigma_fading=2.0, dof=4.0)
+    w = Window(0.5, 0, 0, 40, 10)
+    lines = np.array([[8.0, 0.0, 8.0, 3.0]])
+    sight = Sight(lines=lines, seen=w.centres[:, 0] < 12.0)
+    ev = Evidence(model)
+    for x, z in ((2.0, -55.0), (10.0, -63.0), (16.0, -58.0)):
+        ev.add(np.array([x, 2.0]), z, 1.0, w, sight)
+    cells = np.array([25, 150, 230, 300, 380])
+    rng = np.random.default_rng(5)
+    joint = rng.random((2, len(cells)))
+    joint /= joint.sum()
+    targets = np.array([[2.5, 2.5], [10.5, 1.5], [15.0, 2.0], [3.0, 1.0]])  # parents 0, 1, 2, 0
+    var_own = np.array([1.0, 2.0, 1.5, 0.5])
+    together = information(ev, joint, cells, targets, sight, var_own)
+    alone = [information(ev, joint, cells, targets[i:i + 1], sight, var_own[i:i + 1])[0] for i in range(4)]
+    assert together == pytest.approx(alone, rel=1e-12, abs=1e-12)
+    fresh = Evidence(model)
+    fresh.window = w
+    unconditioned = information(fresh, joint, cells, targets, sight, var_own)
+    assert not np.allclose(together, unconditioned, rtol=1e-3, atol=0)
