@@ -244,10 +244,8 @@ def _turn(angle: np.ndarray) -> np.ndarray:
 def _seen_at(window: Window, seen: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Whether the cells holding the points (``x``, ``y``) in m are ``seen`` (flat mask; outside
     the window: not seen)."""
-    i = np.floor(x / window.size).astype(np.int64) - window.i0
-    j = np.floor(y / window.size).astype(np.int64) - window.j0
-    inside = (i.astype(np.uint64) < window.ni) & (j.astype(np.uint64) < window.nj)  # negatives wrap to huge
-    return inside & seen[np.where(inside, i * window.nj + j, 0)]
+    at = window.flat(np.floor(x / window.size), np.floor(y / window.size))
+    return (at >= 0) & seen[np.maximum(at, 0)]
 
 
 def unknown_along(window: Window, seen: np.ndarray, a: np.ndarray, b: np.ndarray, spacing: float) -> np.ndarray:

@@ -116,9 +116,9 @@ def information(evidence: Evidence, joint: np.ndarray, cells: np.ndarray, target
     if readings:  # the parents' errors on the cells, all in one go: (K, parents, m)
         xy = np.array([r.xy for r in readings])
         distance = np.hypot(centres[None, :, 0] - xy[:, :1], centres[None, :, 1] - xy[:, 1:])
-        walls = np.array([r.walls[cells] for r in readings]).astype(float)
+        crossed = np.array([r.walls[cells] for r in readings]).astype(float)
         z = np.array([r.z for r in readings])
-        errors = z[None, :, None] - model.mean_dbm(distance.ravel(), walls.ravel()).reshape(-1, len(known), m)
+        errors = z[None, :, None] - model.mean_dbm(distance.ravel(), crossed.ravel()).reshape(-1, len(known), m)
     for at, (k, parent) in enumerate(zip(known, readings)):
         mine = np.flatnonzero(parents == k)
         cov = np.array([model.shared(math.dist(targets[i], parent.xy)) for i in mine])
