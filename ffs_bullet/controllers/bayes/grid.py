@@ -130,15 +130,29 @@ def map_layers(window: Window, line_map, here: np.ndarray, clearance: float) -> 
     # a line runs within a quarter cell of the blocked cells, so a cell k cells from every blocked
     # one keeps (k - 3/4) cells from every line: only nearer cells need their distances
     ring = max(1, int(math.ceil(clearance / window.size + 0.75)) - 1)
-    near = ndimage.binary_dilation(blocked.reshape(window.shape), iterations=ring)
+    near = dilate(blocked.reshape(window.shape), ring)
     band = np.flatnonzero(near.ravel() & open_cells)
     if len(band) and len(lines):
-        roomy[band] = nearest_segment_distance(window.centres[band], lines) >= clearance
+        roomy[band] = nearest_segment_distance(np.take(window.centres, band, axis=0), lines) >= clearance
     known &= open_cells
     reachable = reachable_from(window, open_cells, here)
     unknown = (reachable & ~known).reshape(window.shape)
-    frontier = known & reachable & ndimage.binary_dilation(unknown, structure=_FOUR).ravel()
+    frontier = known & reachable & dilate(unknown).ravel()
     return MapLayers(blocked=blocked, known=known, roomy=roomy, reachable=reachable, frontier=frontier)
+
+
+def dilate(mask: np.ndarray, iterations: int = 1) -> np.ndarray:
+    """The cells of the 2-d bool ``mask`` and those within ``iterations`` 4-connected steps of
+    them (``scipy.ndimage.binary_dilation`` with the cross, outside the grid empty), by shifted ors."""
+    out = mask
+    for _ in range(iterations):
+        grown = out.copy()
+        grown[1:] |= out[:-1]
+        grown[:-1] |= out[1:]
+        grown[:, 1:] |= out[:, :-1]
+        grown[:, :-1] |= out[:, 1:]
+        out = grown
+    return out
 
 
 def line_cells(window: Window, lines: np.ndarray) -> np.ndarray:
@@ -197,23 +211,44 @@ def unknown_lengths(window: Window, seen: np.ndarray, p: np.ndarray, bearing: np
     """Length (m) of the straight path from ``p`` to each target at ``bearing`` (rad) and
     ``distance`` (m) that runs through cells not ``seen`` (flat mask; cells outside the window
     count as not seen), by sectors of ``sector`` (rad): each sector's middle ray is sampled every
-    cell from ``p``, and a target takes its sector's unseen length up to its own range."""
+    cell from ``p`` (as far as its farthest target needs), and a target takes its sector's unseen
+    length up to its own range."""
     p = np.asarray(p, dtype=float).reshape(2)
     if not len(distance):
         return np.zeros(0)
     step = window.size
     sectors = int(math.ceil(2 * math.pi / sector))
     width = 2 * math.pi / sectors
-    samples = int(distance.max() / step) + 1
-    angle = (np.arange(sectors) + 0.5) * width
-    along = (np.arange(samples) + 0.5) * step
-    xy = p + along[None, :, None] * np.stack([np.cos(angle), np.sin(angle)], axis=1)[:, None, :]
-    at = window.cell_of(xy.reshape(-1, 2))
-    unseen = (at < 0) | ~seen[np.maximum(at, 0)]
-    before = np.cumsum(unseen.reshape(sectors, samples), axis=1) * step  # unseen length up to each sample
-    own = np.minimum(np.floor(np.mod(bearing, 2 * math.pi) / width), sectors - 1).astype(np.int64)
+    own = np.minimum(np.floor(_turn(bearing) / width), sectors - 1).astype(np.int64)
     k = np.floor(distance / step - 0.5).astype(np.int64)  # the last sample short of the target
-    return np.where(k >= 0, before[own, np.maximum(k, 0)], 0.0)
+    need = np.zeros(sectors, dtype=np.int64)  # samples each sector's ray needs
+    np.maximum.at(need, own, k + 1)
+    ray = np.repeat(np.arange(sectors), need)
+    first = np.cumsum(need) - need  # each sector's first sample in the flat order
+    along = (np.arange(len(ray)) - first[ray] + 0.5) * step
+    angle = (np.arange(sectors) + 0.5) * width
+    unseen = ~_seen_at(window, seen, p[0] + along * np.cos(angle)[ray], p[1] + along * np.sin(angle)[ray])
+    before = np.zeros(len(ray) + 1, dtype=np.int64)  # unseen samples before each sample, all sectors
+    np.cumsum(unseen, out=before[1:])
+    start = first[own]
+    return (before[start + np.where(k >= 0, k + 1, 0)] - before[start]) * step
+
+
+def _turn(angle: np.ndarray) -> np.ndarray:
+    """``np.mod(angle, 2 pi)``: for angles in (-2 pi, 2 pi), as ``arctan2`` gives, the negative
+    ones plus 2 pi, which is what ``np.mod`` computes for them (but that -0.0 stays -0.0), at a
+    fraction of its time."""
+    turn = 2 * math.pi
+    if len(angle) and -turn < angle.min() and angle.max() < turn:
+        return np.where(angle < 0, angle + turn, angle)
+    return np.mod(angle, turn)
+
+
+def _seen_at(window: Window, seen: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Whether the cells holding the points (``x``, ``y``) in m are ``seen`` (flat mask; outside
+    the window: not seen)."""
+    at = window.flat(np.floor(x / window.size), np.floor(y / window.size))
+    return (at >= 0) & seen[np.maximum(at, 0)]
 
 
 def unknown_along(window: Window, seen: np.ndarray, a: np.ndarray, b: np.ndarray, spacing: float) -> np.ndarray:
@@ -225,7 +260,9 @@ def unknown_along(window: Window, seen: np.ndarray, a: np.ndarray, b: np.ndarray
     length = np.hypot(*(b - a).T)
     count = np.ceil(length / spacing).astype(np.int64) + 1
     segment = np.repeat(np.arange(len(a)), count)
-    t = (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count) + 0.5) / count[segment]
-    at = window.cell_of(a[segment] + t[:, None] * (b - a)[segment])
-    unseen = (at < 0) | ~seen[np.maximum(at, 0)]
+    t = (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count) + 0.5) / np.repeat(count, count)
+    d = b - a
+    x = np.take(a[:, 0], segment) + t * np.take(d[:, 0], segment)
+    y = np.take(a[:, 1], segment) + t * np.take(d[:, 1], segment)
+    unseen = ~_seen_at(window, seen, x, y)
     return np.bincount(segment, weights=unseen, minlength=len(a)) / count * length
