@@ -76,7 +76,7 @@ class BayesParams:
     frontier_reach: float = param(10.0, 1.0, 50.0, help="unknown space (m) beyond a frontier that holds belief")
     frontier_decay: float = param(5.0, 0.5, 100.0, scale="log",
                                   help="distance (m) beyond a frontier over which the prior density falls by e")
-    unknown_prior: float = param(0.5, 0.01, 1.0, scale="log",
+    unknown_prior: float = param(0.25, 0.01, 1.0, scale="log",
                                  help="prior density of the source in unknown space, relative to seen free space")
     visited_radius: float = param(0.4, 0.0, 0.6, help="cells this close (m) to a visited place hold no source")
     horizon: float = param(8.0, 2.0, 40.0, help="candidate places up to this geodesic distance (m)")
