@@ -99,3 +99,19 @@ def test_closed_loop_finds_the_source_in_the_corridor():
     assert result.success, result.reason
     assert result.cost_indicator < 3.0
     assert result.info["observations"] == result.steps
+
+
+def test_seen_walls_are_left_out_when_they_leave_the_belief_no_cell(monkeypatch):
+    """Seen walls that close every cell (as a wall seen across an opening can close a way) leave
+    the prior no cell even after the visited places are forgotten: the searcher goes on with the
+    lines alone for the rest of the trial instead of ending with ``belief_empty``."""
+    import ffs_bullet.controllers.bayes.grid as grid
+
+    poses = [(x, 1.0, 0.0) for x in np.arange(1.0, 3.01, 0.5)]
+    kept = fresh()
+    assert not any(d.done for d in observe(kept, poses, (9.0, 6.0))) and kept.seen_walls
+    monkeypatch.setattr(grid, "surface_cells", lambda window, line_map, slack: np.ones(window.count, dtype=bool))
+    c = fresh()
+    decisions = observe(c, poses, (9.0, 6.0))
+    assert not any(d.done for d in decisions) and not c.seen_walls
+    assert c.restarts == 1 and c.diagnose((9.0, 6.0))["seen_walls"] is False

@@ -18,8 +18,10 @@ Each decision, at the robot's position:
 Named ends and remedies: a target the robot does not get 0.2 m closer to (along its planned
 path) in ``patience`` decisions is given up (``forget_after`` decisions); looping between a few
 spots gives up the target, and ``max_loops`` such loops end the trial (``looping``); a belief
-with no cell left (every place excluded) forgets the visited places once and otherwise ends the
-trial (``belief_empty``); with no passable cell near the robot it steps straight toward the
+with no cell left (every place excluded) forgets the visited places; if none is left even so,
+the seen walls are left out of the grid for the rest of the trial (a wall seen at grazing
+incidence may hide a way no view has seen through), and if still none, the trial ends
+(``belief_empty``); with no passable cell near the robot it steps straight toward the
 belief's best place (``straight``). After a trial :meth:`diagnose` tells how much belief was on the true
 source.
 """
@@ -161,6 +163,7 @@ class BayesController(Controller):
         self.evidence = Evidence(self.model)
         self.noise = NoiseEstimate()
         self.visited = Discs(p.visited_radius)
+        self.seen_walls = True  # the seen walls close the grid until the belief has nowhere else to go
         self.window: Window | None = None
         self._frontier_box = None  # bounds (m) of the last decision's frontier cells
         self.belief = np.zeros(0)
@@ -180,7 +183,7 @@ class BayesController(Controller):
         if obs.scan is not None:
             self.map.update(obs.scan)
         window = self._window_for(here)
-        layers = map_layers(window, self.map, here, p.clearance)
+        layers = map_layers(window, self.map, here, p.clearance, self.seen_walls)
         self._frontier_box = _cells_box(window, layers.frontier)
         sight = Sight(lines=self.map.lines, seen=layers.known | layers.blocked)
         self._observe(obs, window, sight)
@@ -191,6 +194,12 @@ class BayesController(Controller):
         if joint is None and self.visited.places:  # every place excluded: forget where the robot has been
             self.visited.forget()
             self.restarts += 1
+            joint = posterior(self.evidence.scores, self.evidence.live, self._prior(window, layers))
+        if joint is None and self.seen_walls:  # a seen wall may close a way no view has seen through yet
+            self.seen_walls = False
+            layers = map_layers(window, self.map, here, p.clearance, self.seen_walls)
+            sight = Sight(lines=self.map.lines, seen=layers.known | layers.blocked)
+            self.evidence.evaluate(window, sight)
             joint = posterior(self.evidence.scores, self.evidence.live, self._prior(window, layers))
         if joint is None:
             return Decision(heading=obs.pose[2], step_length=0.0, mode="belief-empty", done=True, reason="belief_empty")
@@ -416,7 +425,7 @@ class BayesController(Controller):
     def diagnose(self, source_position) -> dict:
         """How much belief was on the true source at the last decision (after the trial)."""
         out = {"loops": self.loops, "restarts": self.restarts, "given_up": self.given_up_count,
-               "observations": len(self.evidence.readings)}
+               "observations": len(self.evidence.readings), "seen_walls": self.seen_walls}
         if self.window is None or not len(self.belief):
             return out
         near = np.hypot(*(self.window.centres - np.asarray(source_position)).T) <= self.task.success_radius

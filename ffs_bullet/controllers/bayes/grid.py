@@ -114,12 +114,14 @@ class MapLayers:
     frontier: np.ndarray
 
 
-def map_layers(window: Window, line_map, here: np.ndarray, clearance: float) -> MapLayers:
+def map_layers(window: Window, line_map, here: np.ndarray, clearance: float, seen_walls: bool = True) -> MapLayers:
     """The layers of :class:`MapLayers` for ``window`` from a :class:`~ffs_bullet.mapping.LineMap`,
     the robot at ``here`` (m); ``clearance`` (m) is the least distance of a roomy cell's centre
-    from every line."""
+    from every line; without ``seen_walls`` only the lines block (:mod:`.surfaces`)."""
     lines = line_map.lines
-    blocked = line_cells(window, lines) | surface_cells(window, line_map, END_SLACK)
+    blocked = line_cells(window, lines)
+    if seen_walls:
+        blocked |= surface_cells(window, line_map, END_SLACK)
     known = np.zeros(window.count, dtype=bool)
     _, ids = line_map.detected_cells(window.size)
     if len(ids):
