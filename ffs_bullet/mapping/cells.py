@@ -172,9 +172,10 @@ def _merged(old_values: np.ndarray, new_values: np.ndarray, at: np.ndarray, old:
     return out
 
 
-def cut_segments(segments: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray]:
+def cut_segments(segments: np.ndarray, size: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each of ``segments`` (k, 4) cut into equal pieces of at most ``size`` m: the pieces'
-    centres (n, 2) and lengths (n,) in m."""
+    centres (n, 2) and lengths (n,) in m, and the index of each piece's segment (n,), the pieces
+    in the segments' order and each segment's from its start to its end."""
     length = segment_lengths(segments)
     count = np.maximum(np.ceil(length / size - 1e-9), 1).astype(np.int64)
     seg = np.arange(len(segments)).repeat(count)
@@ -183,4 +184,4 @@ def cut_segments(segments: np.ndarray, size: float) -> tuple[np.ndarray, np.ndar
     frac = (k + 0.5) / count[seg]
     x0, y0 = segments[:, 0].take(seg), segments[:, 1].take(seg)
     centres = columns(x0 + (segments[:, 2].take(seg) - x0) * frac, y0 + (segments[:, 3].take(seg) - y0) * frac)
-    return centres, length[seg] / count[seg]
+    return centres, length[seg] / count[seg], seg

@@ -136,7 +136,7 @@ class LineMap:
         size = _cell_size(size)
         key = ("bcells", size)
         if key not in self._cache:
-            self._cache[key] = tuple(_frozen(a) for a in cut_segments(self.compensation, size))
+            self._cache[key] = tuple(_frozen(a) for a in cut_segments(self.compensation, size)[:2])
         return self._cache[key]
 
     def _surface_cells(self) -> CellGrid:

@@ -140,8 +140,8 @@ def test_compensation_cells_cut_b_into_short_pieces(room):
 
 
 def test_cut_segments_by_hand():
-    centres, lengths = cut_segments(np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 0.1]]), 0.4)
-    assert np.allclose(lengths, [1 / 3, 1 / 3, 1 / 3, 0.1])
+    centres, lengths, segment = cut_segments(np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 0.1]]), 0.4)
+    assert np.allclose(lengths, [1 / 3, 1 / 3, 1 / 3, 0.1]) and segment.tolist() == [0, 0, 0, 1]
     assert np.allclose(centres, [[1 / 6, 0], [0.5, 0], [5 / 6, 0], [0, 0.05]])
 
 

@@ -18,7 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...mapping.geometry import boundary_edges, segment_lengths
+from ...mapping.cells import cut_segments
+from ...mapping.geometry import boundary_edges
 from ...vectors import nearest_segment_distance
 
 #: Least length (m) of a run of seen-surface boundary that closes cells.
@@ -37,12 +38,7 @@ def surface_cells(window, line_map, slack: float) -> np.ndarray:
     if area.is_empty:
         return out
     edges, ring = boundary_edges(area)
-    length = segment_lengths(edges)
-    count = np.maximum(np.ceil(length / (PIECE * window.size)), 1).astype(np.int64)
-    edge = np.repeat(np.arange(len(edges)), count)
-    k = np.arange(len(edge)) - np.repeat(np.cumsum(count) - count, count)
-    mid = edges[edge, :2] + (edges[edge, 2:] - edges[edge, :2]) * ((k + 0.5) / count[edge])[:, None]
-    piece = length[edge] / count[edge]
+    mid, piece, edge = cut_segments(edges, PIECE * window.size)
     kept = line_map.on_seen_surface(mid)
     lines = line_map.lines
     if len(lines) and kept.any():
