@@ -22,9 +22,7 @@ import math
 import numpy as np
 from scipy import ndimage
 
-from .grid import MapLayers, Window
-
-_FOUR = ndimage.generate_binary_structure(2, 1)
+from .grid import MapLayers, Window, dilate
 
 
 class Discs:
@@ -79,7 +77,7 @@ def log_prior(window: Window, layers: MapLayers, visited: np.ndarray, margin: fl
     cell (a wall runs through it) holds free space on one side of the wall: it counts like unseen
     space when it borders a reachable cell (and is reached from a frontier like its neighbours)."""
     known = layers.known & layers.reachable
-    beside = layers.blocked & ndimage.binary_dilation(layers.reachable.reshape(window.shape), structure=_FOUR).ravel()
+    beside = layers.blocked & dilate(layers.reachable.reshape(window.shape)).ravel()
     unseen = (layers.reachable & ~layers.known) | beside
     depth = frontier_distance(window, layers.frontier, layers.reachable, frontier_reach)
     out = np.full(window.count, -np.inf)
