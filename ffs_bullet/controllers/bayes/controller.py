@@ -183,9 +183,8 @@ class BayesController(Controller):
         if obs.scan is not None:
             self.map.update(obs.scan)
         window = self._window_for(here)
-        layers = map_layers(window, self.map, here, p.clearance, self.seen_walls)
+        layers, sight = self._layers(window, here)
         self._frontier_box = _cells_box(window, layers.frontier)
-        sight = Sight(lines=self.map.lines, seen=layers.known | layers.blocked)
         self._observe(obs, window, sight)
         joint = posterior(self.evidence.scores, self.evidence.live, self._prior(window, layers))
         if joint is None:  # every cell the prior allows was dropped from the evidence: score them again
@@ -197,8 +196,7 @@ class BayesController(Controller):
             joint = posterior(self.evidence.scores, self.evidence.live, self._prior(window, layers))
         if joint is None and self.seen_walls:  # a seen wall may close a way no view has seen through yet
             self.seen_walls = False
-            layers = map_layers(window, self.map, here, p.clearance, self.seen_walls)
-            sight = Sight(lines=self.map.lines, seen=layers.known | layers.blocked)
+            layers, sight = self._layers(window, here)
             self.evidence.evaluate(window, sight)
             joint = posterior(self.evidence.scores, self.evidence.live, self._prior(window, layers))
         if joint is None:
@@ -212,6 +210,12 @@ class BayesController(Controller):
             self._give_up()
             self.visits.clear()
         return self._move(here, window, layers, joint, sight)
+
+    def _layers(self, window: Window, here: np.ndarray):
+        """The map's layers on ``window`` (the seen walls while they are in use) and what they say
+        about the paths from an observation."""
+        layers = map_layers(window, self.map, here, self.params.clearance, self.seen_walls)
+        return layers, Sight(lines=self.map.lines, seen=layers.known | layers.blocked)
 
     def _prior(self, window: Window, layers) -> np.ndarray:
         p = self.params
