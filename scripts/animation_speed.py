@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 from ffs_bullet import __version__
-from ffs_bullet.experiments.animation import animate_trial
+from ffs_bullet.figures.animation import animate_trial
 from ffs_bullet.experiments.outputs import describe
 from ffs_bullet.experiments.recording import TrajectoryLog
 from ffs_bullet.experiments.trial import TrialSettings, TrialSpec, run_trial

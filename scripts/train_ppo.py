@@ -125,7 +125,7 @@ def summarise(rows: list[dict]) -> dict:
 
 
 def figure(rows: list[dict], path: Path, title: str) -> None:
-    from ffs_bullet.experiments.plots import plt
+    from ffs_bullet.figures.plots import plt
 
     names = list(dict.fromkeys(r["policy"] for r in rows))
     fig, ax = plt.subplots(figsize=(6, 3.6))

@@ -53,7 +53,7 @@ def gallery(kind: str) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ffs_bullet.experiments.plots import draw_plan
+    from ffs_bullet.figures.plots import draw_plan
 
     fig, axes = plt.subplots(2, 3, figsize=(15, 10.5))
     for ax, seed in zip(axes.ravel(), GALLERY_SEEDS):

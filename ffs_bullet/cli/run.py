@@ -6,7 +6,7 @@ import os
 import sys
 
 from ..errors import InputError
-from ..experiments.animation import FORMATS, check_format
+from ..figures.animation import FORMATS, check_format
 from ..experiments.files import output_dir
 from ..experiments.options import add_trial_options, check_seed, controller_params, settings_from_args
 from ..experiments.outputs import run_with_outputs

@@ -22,7 +22,7 @@ class TopView:
     """Frames of one episode in one world, ``source`` marked."""
 
     def __init__(self, plan, source):
-        from ..experiments.plots import draw_plan
+        from ..figures.plots import draw_plan
 
         minx, miny, maxx, maxy = plan.bounds
         aspect = (maxy - miny + 1.0) / max(maxx - minx + 1.0, 1e-6)

@@ -1,1 +1,1 @@
-"""Experiments: the trial runner, recordings, batches, metrics, tuning and plots."""
+"""Experiments: the trial runner, recordings, batches, metrics and tuning (pictures: :mod:`ffs_bullet.figures`)."""

@@ -59,20 +59,20 @@ def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Pa
     summary.parent.mkdir(parents=True, exist_ok=True)
     summary.write_text(json.dumps(result.to_dict(), indent=2, default=str) + "\n")
     if plot:
-        from .layers import drawer_for
+        from ..figures.layers import drawer_for
 
         png = out_dir / f"{path.stem}.png"
         if any(map(drawer_for, log.frames)):
-            from .snapshots import plot_search
+            from ..figures.snapshots import plot_search
 
             plot_search(png, plan, log.arrays(), meta, log.frames)
         else:
-            from .plots import plot_trajectory
+            from ..figures.plots import plot_trajectory
 
             plot_trajectory(png, plan, log.arrays(), meta)
         result.info["plot_file"] = str(png.resolve())
     if animate:
-        from .animation import animate_trial
+        from ..figures.animation import animate_trial
 
         movie = animate_trial(out_dir / f"{path.stem}.{animate}", plan, log.arrays(), meta, log.frames, animate)
         result.info["animation_file"] = str(movie.resolve())

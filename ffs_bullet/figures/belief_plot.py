@@ -1,7 +1,7 @@
 """Drawing the belief searcher's state (``bayes`` snapshots): the belief over the source as a heat
 map, the robot's line map, its planned path and its target at one decision.
 
-:class:`BeliefLayers` is a layer drawer (see :mod:`ffs_bullet.experiments.layers`), so the still
+:class:`BeliefLayers` is a layer drawer (see :mod:`ffs_bullet.figures.layers`), so the still
 panels of ``run --plot`` and the frames of ``run --animate`` show it the same way.
 """
 

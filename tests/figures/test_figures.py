@@ -8,10 +8,10 @@ import pytest
 from PIL import Image
 
 from ffs_bullet.cli import main
-from ffs_bullet.experiments import layers
-from ffs_bullet.experiments.animation import animate_trial
-from ffs_bullet.experiments.plots import draw_trial, wall_contacts
-from ffs_bullet.experiments.snapshots import SCREEN_IN, grid_shape
+from ffs_bullet.figures import layers
+from ffs_bullet.figures.animation import animate_trial
+from ffs_bullet.figures.plots import draw_trial, wall_contacts
+from ffs_bullet.figures.snapshots import SCREEN_IN, grid_shape
 
 
 def last_json(capsys):
