@@ -1,6 +1,8 @@
 """The ``ffs-bullet`` command: argument parsing only; each subcommand lives in its own module.
 
-A subcommand module defines ``HELP`` (one line), ``add_arguments(parser)`` and ``run(args) -> int``.
+A subcommand module defines ``HELP`` (one line), ``add_arguments(parser)`` and ``run(args) -> int``,
+and may define ``EPILOG`` (text after its options in ``--help``). ``--version`` answers before any
+command module is imported.
 Bad input anywhere below raises :class:`ffs_bullet.errors.InputError`; it is printed here as one
 line on stderr and the exit status is 2. With ``--json`` a command prints one JSON object as the
 last line of stdout.
@@ -15,6 +17,8 @@ import sys
 from ..errors import InputError
 from .common import HelpFormatter
 
+#: Where the documentation lives (the project's docs/ folder).
+DOCS_URL = "https://github.com/ffs-bullet/ffs_bullet/tree/main/docs"
 #: Subcommand name -> module (relative to this package). The registry of commands.
 COMMANDS = {
     "run": "run",
@@ -27,6 +31,7 @@ COMMANDS = {
     "bench": "bench",
     "worlds": "worlds",
     "generate-world": "generate_world",
+    "controllers": "controllers",
 }
 
 
@@ -49,14 +54,21 @@ def _available_commands() -> dict[str, object]:
     return modules
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="ffs-bullet", description="PyBullet testbed for indoor radio-source search.")
+def _version() -> str:
     from .. import __version__
 
-    parser.add_argument("--version", action="version", version=f"ffs-bullet {__version__}")
+    return f"ffs-bullet {__version__}"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="ffs-bullet", description="PyBullet testbed for indoor radio-source search.",
+                     epilog=f"Documentation: {DOCS_URL} (also in the docs/ folder of the source distribution). "
+                            "Each command has --help.")
+    parser.add_argument("--version", action="version", version=_version())
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, module in _available_commands().items():
-        p = sub.add_parser(name, help=module.HELP, description=module.HELP, formatter_class=HelpFormatter)
+        p = sub.add_parser(name, help=module.HELP, description=module.HELP, epilog=getattr(module, "EPILOG", None),
+                           formatter_class=HelpFormatter)
         module.add_arguments(p)
         p.set_defaults(_run=module.run)
     return parser
@@ -64,6 +76,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["--version"]:  # as argparse would, without importing every command
+        print(_version())
+        return 0
     try:
         parser = build_parser()
         args = parser.parse_args(argv)

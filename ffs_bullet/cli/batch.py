@@ -13,10 +13,11 @@ from ..experiments.study import write_study
 from ..experiments.suite_study import write_suite_study
 from ..world import load_world
 from ..worldgen.suite import load_suite, resolve_suite, suite_names
-from .common import DEFAULT_WORLD, add_controller, add_json, add_out, add_source, add_workers, add_world, emit_json, \
-    parse_names, sources_of
+from .common import DEFAULT_WORLD, PARAMS_EPILOG, add_controller, add_json, add_out, add_source, add_workers, \
+    add_world, emit_json, parse_names, sources_of
 
 HELP = "run paired trials of several controllers in parallel (resumable) and summarise them"
+EPILOG = PARAMS_EPILOG
 
 
 def add_arguments(p) -> None:

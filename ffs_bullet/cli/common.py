@@ -15,9 +15,36 @@ from ..errors import InputError
 DEFAULT_WORLD = "steinman6"
 
 
+#: The epilog of the commands that take controller parameters (``--param``, ``--params``).
+PARAMS_EPILOG = """\
+Controller parameters (names, defaults and ranges: ffs-bullet controllers NAME):
+  --param tau_G=0.2          every controller of the command that has tau_G
+  --param ffs.tau_G=0.2      one controller's ([CONTROLLER.]NAME=VALUE; repeatable)
+  --params FILE              a YAML mapping of NAME: VALUE, or a section per controller:
+                               ffs:
+                                 tau_G: 0.2
+                               gacrw:
+                                 eta2: 1.5
+                             (the best_params.yaml that tune writes is one too)"""
+
+
 class HelpFormatter(argparse.HelpFormatter):
     """Help that shows every default: an option whose help does not state its default gets
-    ``(default: X)``; an option without one (None) says in its help what happens instead."""
+    ``(default: X)``; an option without one (None) says in its help what happens instead.
+    In descriptions and epilogs, lines that start with a space are kept as written (examples,
+    file formats); the lines between them are filled as one paragraph."""
+
+    def _fill_text(self, text, width, indent):
+        out, prose = [], []
+        for line in [*text.splitlines(), " "]:
+            if not line.startswith(" "):
+                prose.append(line)
+                continue
+            if prose:
+                out.append(argparse.HelpFormatter._fill_text(self, " ".join(prose), width, indent))
+                prose = []
+            out.append(indent + line if line.strip() else "")
+        return "\n".join(out).rstrip()
 
     def _get_help_string(self, action):
         text = action.help or ""

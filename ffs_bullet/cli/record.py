@@ -9,9 +9,10 @@ from ..experiments.options import add_trial_options, check_seed, controller_para
 from ..experiments.replay import RECORDINGS_DIR, check_new, record, recording_path
 from ..experiments.trial import TrialSpec
 from ..world import load_world
-from .common import add_controller, add_json, add_out, add_source, add_world, emit_json, sources_of
+from .common import PARAMS_EPILOG, add_controller, add_json, add_out, add_source, add_world, emit_json, sources_of
 
 HELP = "record a trial (trajectory + metadata) for regression tests (ffs-bullet replay); re-recording needs --force"
+EPILOG = PARAMS_EPILOG
 
 
 def add_arguments(p) -> None:

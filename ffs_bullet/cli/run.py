@@ -12,9 +12,12 @@ from ..experiments.options import add_trial_options, check_seed, controller_para
 from ..experiments.outputs import run_with_outputs
 from ..experiments.trial import TrialSpec
 from ..world import load_world
-from .common import add_controller, add_json, add_out, add_source, add_world, emit_json, parse_xy, sources_of
+from .common import PARAMS_EPILOG, add_controller, add_json, add_out, add_source, add_world, emit_json, parse_xy, \
+    sources_of
 
-HELP = "run one search trial headless (default: steinman6, its first source, the best controller)"
+HELP = ("run one search trial headless (default: steinman6, its first source, and ffs, the paper's algorithm; "
+        "bayes is the strongest searcher shipped)")
+EPILOG = PARAMS_EPILOG
 
 
 def add_arguments(p) -> None:

@@ -15,6 +15,14 @@ from ..world import world_names
 from .common import add_controller, add_json, add_workers, emit_json
 
 HELP = "tune a controller's parameters over a scenario set (Optuna TPE or a grid; resumable, parallel)"
+EPILOG = """\
+Parameters (names, defaults and declared ranges: ffs-bullet controllers NAME): every tunable
+one is searched over its declared range unless a --space FILE narrows it:
+  tune: [eps_hat, tau_G]           search only these
+  ranges: {tau_G: [0.02, 0.5]}     inside the declared ranges
+  fixed: {zeta_B: 50}              held at a value, not searched
+The best parameters land in OUT/best_params.yaml, a --params FILE for run and batch (where
+--param [CONTROLLER.]NAME=VALUE sets one more)."""
 
 
 def add_arguments(p) -> None:

@@ -30,6 +30,24 @@ def spec(cls) -> dict[str, dict]:
     return {f.name: {**f.metadata, "default": f.default} for f in dataclasses.fields(cls)}
 
 
+def rows(cls) -> list[dict]:
+    """One row per parameter of a params dataclass, in declaration order: name, default, low,
+    high, choices and help (None, or an empty help, where a field declares none)."""
+    out = []
+    for f in dataclasses.fields(cls):
+        if f.default is not dataclasses.MISSING:
+            default = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            default = f.default_factory()
+        else:
+            default = None
+        m = f.metadata
+        choices = m.get("choices")
+        out.append({"name": f.name, "default": default, "low": m.get("low"), "high": m.get("high"),
+                    "choices": list(choices) if choices is not None else None, "help": m.get("help", "")})
+    return out
+
+
 def with_defaults(cls, name: str, defaults: Mapping[str, Any]):
     """A frozen params dataclass ``name`` with the fields of ``cls`` (ranges, help, order) and
     ``defaults`` for some of them: a named parameter set that validates like ``cls``. Bind it to
@@ -101,14 +119,18 @@ def build(cls, overrides: Mapping[str, Any] | None = None, source: str | None = 
     return obj
 
 
-def parse_overrides(items: list[str] | None) -> dict[str, str]:
-    """``["tau_G=0.2", "zeta_B=50"]`` (from ``--param``) -> ``{"tau_G": "0.2", "zeta_B": "50"}``."""
+def parse_overrides(items: list[str] | None, controller: str | None = None) -> dict[str, str]:
+    """``["tau_G=0.2", "ffs.zeta_B=50"]`` (from ``--param``) -> ``{"tau_G": "0.2", "zeta_B": "50"}``:
+    a ``CONTROLLER.`` prefix must name ``controller`` (parameter names have no dots)."""
     out = {}
     for item in items or []:
         name, sep, value = item.partition("=")
-        if not sep or not name.strip():
-            raise InputError(f"expected NAME=VALUE, got '{item}'", key="--param")
-        out[name.strip()] = value
+        target, dot, bare = name.strip().rpartition(".")
+        if not sep or not bare:
+            raise InputError(f"expected [CONTROLLER.]NAME=VALUE, got '{item}'", key="--param")
+        if dot and target != controller:
+            raise InputError(f"'{target}' is not the controller here ({controller}), in '{item}'", key="--param")
+        out[bare] = value
     return out
 
 

@@ -18,6 +18,7 @@ import dataclasses
 import importlib
 import importlib.util
 import inspect
+import re
 from importlib.metadata import entry_points
 
 from ..config import did_you_mean
@@ -110,6 +111,30 @@ def _checked(cls, name: str):
         raise InputError(f"'{name}' is not a controller: expected a Params dataclass of its parameters (an empty "
                          "one if it has none)", key="--controller")
     return cls
+
+
+def summary(cls) -> str:
+    """One line on what controller class ``cls`` does: the first sentence of its own docstring,
+    else of its module's (a sentence ends at a full stop before a capital; Sphinx roles reduced to
+    their text); empty if neither has one."""
+    text = cls.__dict__.get("__doc__") or getattr(inspect.getmodule(cls), "__doc__", None) or ""
+    paragraph = " ".join(text.strip().split("\n\n")[0].split())
+    paragraph = re.sub(r":[a-z]+:`~?([^`]+)`", r"\1", paragraph).replace("``", "")
+    return re.split(r"(?<=\.)\s+(?=[A-Z])", paragraph, maxsplit=1)[0]
+
+
+def catalog() -> list[dict]:
+    """Every controller :func:`controller_names` lists: name, privileged, summary. An installed
+    plugin that does not load is listed with ``privileged`` None and the reason as its summary."""
+    out = []
+    for name in controller_names():
+        try:
+            cls = controller_class(name)
+        except InputError as exc:
+            out.append({"name": name, "privileged": None, "summary": exc.message})
+            continue
+        out.append({"name": name, "privileged": bool(cls.privileged), "summary": summary(cls)})
+    return out
 
 
 def make_controller(name: str, overrides: dict | None = None, source: str | None = None):

@@ -14,15 +14,20 @@ from .trial import TrialSettings
 
 
 def default_controller() -> str:
-    """The best controller available: FFS once it exists, else the oracle."""
+    """The default controller: ``ffs``, the paper's algorithm and the testbed's subject (``bayes`` is
+    the strongest searcher shipped); the oracle where FFS is not installed."""
     return "ffs" if "ffs" in controller_names() else "oracle"
 
 
 def add_trial_options(parser: argparse.ArgumentParser) -> None:
     """Options every trial-running command shares."""
     parser.add_argument("--params", metavar="FILE",
-                        help="YAML file of controller parameters (default: the controller's own defaults)")
-    parser.add_argument("--param", action="append", metavar="NAME=VALUE", help="override one parameter (repeatable)")
+                        help="YAML file of controller parameters: a mapping NAME: VALUE, or a section per controller "
+                             "(CONTROLLER: {NAME: VALUE}), or the best_params.yaml that tune writes (default: the "
+                             "controllers' own defaults)")
+    parser.add_argument("--param", action="append", metavar="[CONTROLLER.]NAME=VALUE",
+                        help="set one parameter, of the named controller or of every one that has it; repeatable, "
+                             "applied after --params (names, defaults, ranges: ffs-bullet controllers NAME)")
     parser.add_argument("--survey", metavar="FILE",
                         help="drive the RSS from a survey CSV instead of the model (default: the model)")
     parser.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings (default: the model's own)")
@@ -45,7 +50,7 @@ def controller_params(controller: str, params_file: str | None, overrides: list[
     cls = controller_class(controller)
     values = load_params_file(params_file, controller) if params_file else {}
     build(cls.Params, values, source=params_file)  # the file alone must be valid, named as the source
-    values.update(parse_overrides(overrides))
+    values.update(parse_overrides(overrides, controller))
     params = build(cls.Params, values, source=params_file)
     return tuple(sorted((k, getattr(params, k)) for k in values))
 
