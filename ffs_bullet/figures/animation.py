@@ -1,6 +1,7 @@
 """``run --animate``: the trial as an animated GIF (or an MP4 when ffmpeg is installed), one frame
 per decision: the plan, the trajectory so far, the robot, its laser scan, and the controller's
-layers where :mod:`.layers` has a drawer for its snapshot (FFS: D, C, L, B, G and x_m).
+layers where :mod:`.layers` has a drawer for its snapshot (FFS: D, C, L, B, G and x_m). The
+outcome (how the trial ended, its cost indicator) shows from the last frame on, not before.
 
 Speed: the figure's still parts (plan, axes, legend) are drawn once; each frame restores them
 and draws only the artists that move (matplotlib's blitting), then Pillow quantizes the frame
@@ -22,6 +23,8 @@ FORMATS = ("gif", "mp4")
 #: Frames per second of the movie (one frame per decision), and extra frames that hold the end.
 FPS = 8
 HOLD_FRAMES = 8
+#: Inches added below the plan for a colour bar, when the layers have one.
+COLOUR_BAR_IN = 0.8
 #: Figure width (inches) and resolution.
 WIDTH_IN = 9.0
 DPI = 80
@@ -44,12 +47,15 @@ def animate_trial(path: str | Path, plan, arrays: dict, meta: dict, frames: list
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
 
-    from .layers import drawer_for
+    from .layers import add_colour_bar, drawer_for
     from .plots import draw_trial, plan_limits, robot_radius, trial_title
 
+    drawers = {d for d in map(drawer_for, frames) if d is not None}
+    bar_in = COLOUR_BAR_IN if any(hasattr(d, "scale") for d in drawers) else 0.0
     minx, miny, maxx, maxy = plan.bounds
     aspect = (maxy - miny + 1) / (maxx - minx + 1)
-    fig, ax = plt.subplots(figsize=(WIDTH_IN + 2.6, max(2.5, WIDTH_IN * aspect + 0.9)), dpi=DPI)
+    height = max(2.5, WIDTH_IN * aspect + 0.9) + bar_in
+    fig, ax = plt.subplots(figsize=(WIDTH_IN + 2.6, height), dpi=DPI)
     handles = draw_trial(ax, plan, arrays, meta, upto=-math.inf)  # the plan, start and source
     path_line, = ax.plot([], [], color="#1f5fbf", linewidth=1.3, zorder=4)  # grown frame by frame
     robot = plt.Circle((np.nan, np.nan), robot_radius(meta), facecolor="#1f5fbf", edgecolor="black", alpha=0.8,
@@ -59,15 +65,17 @@ def animate_trial(path: str | Path, plan, arrays: dict, meta: dict, frames: list
     scan, = ax.plot([], [], ".", color="#e377c2", markersize=2.5, zorder=5)
     handles += [Line2D([], [], marker="o", color="#1f5fbf", linestyle="none", markersize=8, label="robot"),
                 Line2D([], [], marker=".", color="#e377c2", linestyle="none", markersize=6, label="laser hits")]
-    drawers = {d for d in map(drawer_for, frames) if d is not None}
     layers = {d: d(ax) for d in drawers}
     for d in drawers:
         handles += d.legend()
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     plan_limits(ax, plan)
-    heading = trial_title(plan, meta)
+    heading, ending = trial_title(plan, meta, outcome=False), trial_title(plan, meta)
     title = ax.set_title(f"{heading}\n", fontsize=9)
     t, x, y, yaw = arrays["t"], arrays["x"], arrays["y"], arrays["yaw"]
+    if bar_in:  # below the plan: one fixed scale for every frame
+        add_colour_bar(fig, drawers, ax=ax, location="bottom", fraction=0.8 * bar_in / height, pad=0.3,
+                       shrink=0.5, aspect=40)
     fig.tight_layout()
     if not frames:  # a trial that ended before its first decision
         start = (meta.get("result", {}).get("start") or [np.nan] * 3)[:3]
@@ -88,8 +96,8 @@ def animate_trial(path: str | Path, plan, arrays: dict, meta: dict, frames: list
         for d, layer in layers.items():
             artists += layer.update(frame) if d is drawer else layer.clear()
         caption = drawer.caption(frame) if drawer else ""
-        when = "end" if i >= len(frames) else f"decision {frame['step']}"
-        title.set_text(f"{heading}\n{when}, t = {t[k] if len(t) else frame['time']:.1f} s"
+        top, when = (ending, "end") if i >= len(frames) else (heading, f"decision {frame['step']}")
+        title.set_text(f"{top}\n{when}, t = {t[k] if len(t) else frame['time']:.1f} s"
                        + (f", {caption}" if caption else ""))
         return artists + [title]
 

@@ -8,24 +8,27 @@ panels of ``run --plot`` and the frames of ``run --animate`` show it the same wa
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.cm import ScalarMappable
 from matplotlib.collections import LineCollection
 from matplotlib.colors import LogNorm
 from matplotlib.lines import Line2D
 
-#: The heat map spans this many decades below the belief's peak; lower cells are left blank.
-DECADES = 4
+#: The heat map's fixed colour scale: a cell's probability of holding the source, from this
+#: floor (cells below it are left blank) to 1, the same on every frame, panel and trial.
+BELIEF_RANGE = (1e-6, 1.0)
+CMAP = "magma_r"
 
 
 class BeliefLayers:
-    """The belief (log colour scale, :data:`DECADES` decades below its peak), the line map L, the
-    planned path and the target."""
+    """The belief (a cell's probability on the fixed log scale :data:`BELIEF_RANGE`), the line
+    map L, the planned path and the target."""
 
     keys = ("belief", "origin", "cell_size")
 
     def __init__(self, ax):
         self.ax = ax
-        self.image = ax.imshow(np.ma.masked_all((1, 1)), origin="lower", extent=(0, 1, 0, 1), cmap="magma_r",
-                               norm=LogNorm(vmin=1e-4, vmax=1.0), interpolation="nearest", zorder=2, alpha=0.85)
+        self.image = ax.imshow(np.ma.masked_all((1, 1)), origin="lower", extent=(0, 1, 0, 1), cmap=CMAP,
+                               norm=LogNorm(*BELIEF_RANGE), interpolation="nearest", zorder=2, alpha=0.85)
         self.image.set_visible(False)
         self.lines = LineCollection([], colors="black", linewidths=1.4, zorder=4)
         ax.add_collection(self.lines)
@@ -36,13 +39,11 @@ class BeliefLayers:
         belief = np.asarray(snapshot["belief"], dtype=float)
         size = float(snapshot["cell_size"])
         x0, y0 = snapshot["origin"]
-        top = float(belief.max()) if belief.size else 0.0
-        if top > 0:
-            floor = top * 10.0 ** -DECADES
-            self.image.set_data(np.ma.masked_less(belief, floor).T)
+        shown = belief.size and float(belief.max()) >= BELIEF_RANGE[0]
+        if shown:
+            self.image.set_data(np.ma.masked_less(belief, BELIEF_RANGE[0]).T)
             self.image.set_extent((x0, x0 + belief.shape[0] * size, y0, y0 + belief.shape[1] * size))
-            self.image.set_norm(LogNorm(vmin=floor, vmax=top))
-        self.image.set_visible(top > 0)
+        self.image.set_visible(bool(shown))
         self.lines.set_segments(np.asarray(snapshot.get("lines", []), dtype=float).reshape(-1, 2, 2))
         path = np.asarray(snapshot.get("path", []), dtype=float).reshape(-1, 2)
         self.path.set_data(path[:, 0], path[:, 1])
@@ -68,6 +69,10 @@ class BeliefLayers:
                 Line2D([], [], color="#2ca02c", linewidth=1.2, linestyle="--", label="planned path"),
                 Line2D([], [], color="#d62728", marker="x", linestyle="none", markersize=7, markeredgewidth=2,
                        label="target")]
+
+    @staticmethod
+    def scale():
+        return ScalarMappable(norm=LogNorm(*BELIEF_RANGE), cmap=CMAP), "belief: probability of a cell"
 
     @staticmethod
     def caption(snapshot: dict) -> str:

@@ -9,7 +9,9 @@ point). A *layer drawer* is a class with
 - ``update(snapshot) -> list``: set their data for one decision and return the artists;
 - ``clear() -> list``: empty them (a decision without this controller's state);
 - ``legend() -> list``: legend handles for what it draws;
-- ``caption(snapshot) -> str``: a few words for a panel's title.
+- ``caption(snapshot) -> str``: a few words for a panel's title;
+- optionally ``scale() -> (ScalarMappable, label)``: the fixed colour scale of what it draws, the
+  same on every frame and panel, shown as a colour bar (:func:`add_colour_bar`).
 
 The still panels of ``run --plot`` and the frames of ``run --animate`` both draw through
 :func:`drawer_for`, so a new controller gets its pictures by adding its drawer to ``DRAWERS``
@@ -116,6 +118,22 @@ class FFSLayers:
 
 #: Layer drawers, tried in order; the first whose keys a snapshot has draws it.
 DRAWERS: list[type] = [BeliefLayers, FFSLayers]
+
+
+def add_colour_bar(fig, drawers, box: tuple | None = None, **where):
+    """A horizontal colour bar for the first of ``drawers`` (classes) that has a colour scale: in
+    ``box`` (left, bottom, width, height; fractions of ``fig``), or placed by ``where`` (matplotlib's
+    ``ax=`` and ``location="bottom"``); None when no drawer has a scale."""
+    scale = next((d.scale() for d in drawers if hasattr(d, "scale")), None)
+    if scale is None:
+        return None
+    mappable, label = scale
+    if box is not None:
+        where = {"cax": fig.add_axes(box), "orientation": "horizontal"}
+    bar = fig.colorbar(mappable, **where)
+    bar.set_label(label, fontsize=7)
+    bar.ax.tick_params(labelsize=6)
+    return bar
 
 
 def drawer_for(snapshot: dict | None):

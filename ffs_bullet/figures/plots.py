@@ -146,12 +146,17 @@ def robot_radius(meta: dict) -> float:
     return meta.get("settings", {}).get("motion", {}).get("robot_radius", MotionConfig().robot_radius)
 
 
-def trial_title(plan: FloorPlan, meta: dict) -> str:
+def trial_title(plan: FloorPlan, meta: dict, outcome: bool = True) -> str:
+    """World, source, controller, seed and trial; with ``outcome``, the reason the trial ended and
+    its cost indicator too."""
     result, spec = meta.get("result", {}), meta["spec"]
+    title = f"{plan.name}, source {spec['source']}, {spec['controller']} (seed {spec['seed']}, trial " \
+            f"{spec.get('trial', 0)})"
+    if not outcome:
+        return title
     ci = result.get("cost_indicator")
     ci = float("nan") if ci is None else ci
-    return (f"{plan.name}, source {spec['source']}, {spec['controller']} (seed {spec['seed']}, trial "
-            f"{spec.get('trial', 0)}): {result.get('reason', '?')}, cost indicator {ci:.2f}")
+    return f"{title}: {result.get('reason', '?')}, cost indicator {ci:.2f}"
 
 
 def plan_limits(ax, plan: FloorPlan) -> None:

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .layers import drawer_for  # noqa: E402
+from .layers import add_colour_bar, drawer_for  # noqa: E402
 from .plots import draw_pose_error, draw_trial, localization_of, plan_limits, pose_errors, trial_title  # noqa: E402
 
 #: The figure fits in this many inches at :data:`DPI` (1600 x 950 pixels: one laptop screen).
@@ -81,6 +81,8 @@ def plot_search(path: str | Path, plan, arrays: dict, meta: dict, snapshots: lis
     fig.tight_layout(rect=(0, 0, 1 - LEGEND_IN / size[0], 1))
     for ax, snap, drawer in zip(axes[1:], picked, drawers):  # after the layout: cells are sized to the axes
         drawer(ax).update(snap)
+    w, h = size  # a colour bar (one fixed scale for every panel) at the foot of the legend column
+    add_colour_bar(fig, drawers, (1 - (LEGEND_IN - 0.3) / w, 0.6 / h, (LEGEND_IN - 0.6) / w, 0.15 / h))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=DPI)

@@ -127,3 +127,65 @@ def test_a_new_controllers_layers_plug_into_the_animation_by_their_keys(tmp_path
     image.seek(3)
     pixels = np.asarray(image.convert("RGB")).reshape(-1, 3).astype(int)
     assert (np.abs(pixels - [255, 0, 255]).max(axis=1) <= 12).sum() > 10  # the belief cells are drawn
+
+
+def test_the_animations_frames_keep_the_outcome_back_until_the_end(tmp_path, monkeypatch, corridor):
+    from ffs_bullet.figures import animation
+
+    written = []
+    monkeypatch.setattr(animation, "_write_gif", lambda path, images: written.append(images))
+    frames = [{"step": i, "time": float(i), "pose": [2.0 + i, 1.0, 0.0], "scan": []} for i in range(4)]
+    arrays = {k: np.linspace(0, 3, 31) for k in ("t", "yaw")}
+    arrays.update(x=2.0 + arrays["t"], y=np.ones(31))
+    spec = {"source": "A", "controller": "mine", "seed": 0}
+    for result in ({"reason": "success", "cost_indicator": 1.23}, {"reason": "travel_budget", "cost_indicator": 45.6}):
+        animate_trial(tmp_path / "m.gif", corridor, arrays, {"spec": spec, "result": result}, frames)
+    won, lost = written
+    assert len(won) == len(lost) == 4 + animation.HOLD_FRAMES
+    for i in range(4):  # every decision's frame is the same whichever way the trial ended
+        assert np.array_equal(won[i], lost[i]), i
+    assert not np.array_equal(won[4], lost[4]) and not np.array_equal(won[-1], lost[-1])
+
+
+def belief_snapshot(peak: float) -> dict:
+    belief = np.full((4, 3), (1 - peak) / 11)
+    belief[2, 1] = peak
+    return {"belief": belief, "origin": [1.0, 0.2], "cell_size": 0.4, "step": 0, "time": 0.0, "pose": [2, 1, 0]}
+
+
+def test_the_belief_has_one_colour_scale_on_every_frame():
+    import matplotlib.pyplot as plt
+
+    from ffs_bullet.figures.belief_plot import BELIEF_RANGE, BeliefLayers
+
+    fig, ax = plt.subplots()
+    layer = BeliefLayers(ax)
+    colours = []
+    for peak in (0.1, 0.9):  # the peaks differ by a factor of 9: a cell of 0.1 keeps its colour
+        layer.update(belief_snapshot(peak))
+        assert (layer.image.norm.vmin, layer.image.norm.vmax) == BELIEF_RANGE
+        colours.append(layer.image.to_rgba(np.array([0.1])))
+    plt.close(fig)
+    assert np.array_equal(colours[0], colours[1])
+
+
+@pytest.mark.parametrize("movie", [False, True])
+def test_belief_figures_carry_a_colour_bar_of_the_fixed_scale(tmp_path, monkeypatch, corridor, movie):
+    from ffs_bullet.figures import animation, snapshots
+    from ffs_bullet.figures.belief_plot import BELIEF_RANGE
+
+    bars = []
+    real = layers.add_colour_bar
+    monkeypatch.setattr(layers, "add_colour_bar", lambda *a, **k: bars.append(real(*a, **k)) or bars[-1])
+    monkeypatch.setattr(snapshots, "add_colour_bar", layers.add_colour_bar)
+    frames = [{**belief_snapshot(p), "step": i, "time": float(i)} for i, p in enumerate((0.1, 0.5, 0.9))]
+    arrays = {k: np.linspace(0, 2, 21) for k in ("t", "yaw")}
+    arrays.update(x=2.0 + arrays["t"], y=np.ones(21))
+    meta = {"spec": {"source": "A", "controller": "bayes", "seed": 0}, "result": {"reason": "success"}}
+    if movie:
+        animation.animate_trial(tmp_path / "m.gif", corridor, arrays, meta, frames)
+    else:
+        snapshots.plot_search(tmp_path / "m.png", corridor, arrays, meta, frames)
+    (bar,) = bars
+    assert (bar.mappable.norm.vmin, bar.mappable.norm.vmax) == BELIEF_RANGE
+    assert bar.ax.get_xlabel() == "belief: probability of a cell"
