@@ -32,6 +32,7 @@ COMMANDS = {
     "worlds": "worlds",
     "generate-world": "generate_world",
     "controllers": "controllers",
+    "plot": "plot",
 }
 
 

@@ -54,7 +54,7 @@ def run(args) -> int:
         spec = TrialSpec(world=args.world, source=source, controller=args.controller, params=params,
                          seed=check_seed(args.seed), trial=check_seed(args.trial, "--trial"), start=start)
         result = run_with_outputs(spec, settings, out, plot=args.plot, animate=args.animate)
-        results.append(result.to_dict())
+        results.append({**result.to_dict(), **_files(result)})
         if not args.json:
             _print(result)
     if args.json:
@@ -67,8 +67,14 @@ def _print(result) -> None:
           f"{result.path_length_m:.2f} m (initial distance {result.initial_distance_m:.2f} m, cost indicator "
           f"{result.cost_indicator:.2f}), {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.2f} s, "
           f"{result.collisions} collisions")
-    print(f"trajectory: {result.trajectory_file}")
-    if "plot_file" in result.info:
-        print(f"plot: {result.info['plot_file']}")
-    if "animation_file" in result.info:
-        print(f"animation: {result.info['animation_file']}")
+    for key, path in _files(result).items():
+        print(f"{key.removesuffix('_file')}: {path}")
+
+
+def _files(result) -> dict[str, str]:
+    """Every file the trial wrote: trajectory, summary, and the plot and animation when asked for."""
+    files = {"trajectory_file": result.trajectory_file}
+    for key in ("summary_file", "plot_file", "animation_file"):
+        if key in result.info:
+            files[key] = result.info[key]
+    return files

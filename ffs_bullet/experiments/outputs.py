@@ -44,7 +44,7 @@ def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Pa
     """Run a trial, write its trajectory (``.npz``) and summary (``.json``) into ``out_dir`` and,
     with ``plot``, a PNG of the trajectory (with the controller's layers where it has them); with
     ``animate`` ('gif' or 'mp4'), a movie of it. Returns the result with ``trajectory_file`` set
-    (and ``info["plot_file"]``, ``info["animation_file"]``). ``plan`` is the world if it is
+    (and ``info["summary_file"]``, ``info["plot_file"]``, ``info["animation_file"]``). ``plan`` is the world if it is
     already loaded (a recording's own document)."""
     plan = plan or load_world(spec.world)
     out_dir = Path(out_dir)
@@ -57,6 +57,7 @@ def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Pa
     result.trajectory_file = str(path.resolve())
     summary = out_dir / f"{path.stem}.json"
     summary.parent.mkdir(parents=True, exist_ok=True)
+    result.info["summary_file"] = str(summary.resolve())
     summary.write_text(json.dumps(result.to_dict(), indent=2, default=str) + "\n")
     if plot:
         from ..figures.layers import drawer_for

@@ -122,6 +122,14 @@ def animate_trial(path: str | Path, plan, arrays: dict, meta: dict, frames: list
     return path
 
 
+def decision_frames(arrays: dict) -> list[dict]:
+    """Frames for :func:`animate_trial` from a trajectory file's per-decision arrays alone (step,
+    time in s, pose): the robot decision by decision, without laser hits or controller layers."""
+    t = np.asarray(arrays.get("decision_t", []), dtype=float)
+    pose = [np.asarray(arrays[f"decision_{k}"], dtype=float) for k in ("x", "y", "yaw")] if len(t) else []
+    return [{"step": i, "time": float(t[i]), "pose": [float(p[i]) for p in pose], "scan": []} for i in range(len(t))]
+
+
 def _write_gif(path: Path, images: list[np.ndarray]) -> None:
     from PIL import Image
 
