@@ -8,7 +8,11 @@ Geometry conventions (all lengths in metres, angles in radians):
   the outside of the plan) and that contains a source: rooms that no source is in, and the
   outside, are not free space.
 * :meth:`FloorPlan.reachable` erodes the free space by a clearance (the robot's radius plus a
-  margin) and keeps what the robot centre can reach from a source.
+  margin) and keeps what the robot centre can reach from a source (from a named source only, when
+  it is given); :meth:`FloorPlan.start_region` is where a source's starts are drawn: its reachable
+  part at least the start rule's ``min_distance`` from it.
+* World and source names become file names: letters, digits, ``-``, ``_`` and ``.`` only
+  (:data:`NAME_PATTERN`), and neither ``.`` nor ``..``.
 
 World names resolve to ``worlds/<name>.yaml`` (the registry of worlds); a path is read as is.
 """
@@ -19,6 +23,7 @@ import dataclasses
 import hashlib
 import json
 import math
+import re
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 from pathlib import Path
@@ -43,7 +48,10 @@ MIN_WALL_LENGTH_M = 0.01
 #: A search succeeds when the robot is closer than this to the source (m): 2 ft, paper 4.2.
 SUCCESS_RADIUS_M = 0.6096
 MAX_EXTENT_M = 5000.0
+MIN_START_AREA_M2 = 1e-6  # a start region smaller than this (m2) has no room for starts
 WORLDS_KEPT = 16  # world files a process keeps loaded (the most recently used)
+#: What a world or source name may be made of (names become parts of file names).
+NAME_PATTERN = re.compile(r"[A-Za-z0-9_.-]+")
 
 
 @dataclass(frozen=True)
@@ -104,7 +112,8 @@ class FloorPlan:
     path: str = ""
     wall_area: Polygon | MultiPolygon = field(default=None, compare=False, repr=False)
     free_space: Polygon | MultiPolygon = field(default=None, compare=False, repr=False)
-    _regions: dict = field(default_factory=dict, init=False, compare=False, repr=False)  # reachable(), by clearance
+    _parts: dict = field(default_factory=dict, init=False, compare=False, repr=False)  # eroded parts, by clearance
+    _regions: dict = field(default_factory=dict, init=False, compare=False, repr=False)  # by (clearance, source)
 
     @property
     def source_names(self) -> tuple[str, ...]:
@@ -137,24 +146,31 @@ class FloorPlan:
         """Wall centre lines as an ``(n, 4)`` array of ``x0, y0, x1, y1`` (m)."""
         return np.array([[*w.start, *w.end] for w in self.walls], dtype=float)
 
-    def reachable(self, clearance: float | None = None) -> Polygon | MultiPolygon:
+    def reachable(self, clearance: float | None = None, source: str | None = None) -> Polygon | MultiPolygon:
         """Where the robot centre can be: free space eroded by ``clearance`` (m), the parts that
-        hold a source or come within the success radius of one."""
+        hold a source or come within the success radius of one (of ``source`` only, when named)."""
         clearance = round(float(self.start.clearance if clearance is None else clearance), 6)
-        if clearance not in self._regions:
-            self._regions[clearance] = _reachable(self.free_space, self.sources, clearance)
-        return self._regions[clearance]
+        key = (clearance, source)
+        if key not in self._regions:
+            if clearance not in self._parts:
+                eroded = self.free_space.buffer(-clearance, join_style="round", quad_segs=4)
+                self._parts[clearance] = [g for g in getattr(eroded, "geoms", [eroded]) if not g.is_empty]
+            targets = self.sources if source is None else (self.source(source),)
+            near = [Point(s.position).buffer(SUCCESS_RADIUS_M) for s in targets]
+            keep = [g for g in self._parts[clearance] if any(g.intersects(n) for n in near)]
+            self._regions[key] = unary_union(keep) if keep else Polygon()
+        return self._regions[key]
 
-    def is_reachable(self, xy: tuple[float, float], clearance: float | None = None) -> bool:
-        return bool(self.reachable(clearance).covers(Point(xy)))
+    def is_reachable(self, xy: tuple[float, float], clearance: float | None = None, source: str | None = None) -> bool:
+        return bool(self.reachable(clearance, source).covers(Point(xy)))
 
-
-def _reachable(free_space, sources, clearance: float):
-    eroded = free_space.buffer(-clearance, join_style="round", quad_segs=4)
-    parts = [g for g in getattr(eroded, "geoms", [eroded]) if not g.is_empty]
-    near = [Point(s.position).buffer(SUCCESS_RADIUS_M) for s in sources]
-    keep = [g for g in parts if any(g.intersects(n) for n in near)]
-    return unary_union(keep) if keep else Polygon()
+    def start_region(self, source: str, min_distance: float | None = None,
+                     clearance: float | None = None) -> Polygon | MultiPolygon:
+        """Where starts for ``source`` are drawn: its reachable part (:meth:`reachable`) at least
+        ``min_distance`` (m, default the start rule's) from it."""
+        min_distance = self.start.min_distance if min_distance is None else min_distance
+        disk = Point(self.source(source).position).buffer(min_distance, quad_segs=32)
+        return self.reachable(clearance, source).difference(disk)
 
 
 def resolve_world(name_or_path: str | Path) -> Path:
@@ -197,7 +213,7 @@ def parse_world(data, source: str = "<world>") -> FloorPlan:
     """Validate a parsed YAML document (a mapping) into a :class:`FloorPlan`."""
     doc = Reader(data, source)
     doc.reject_unknown(("name", "description", "walls", "sources", "start"))
-    name = doc.string("name")
+    name = check_name(doc.string("name"), source, "name")
     description = doc.raw("description", "")
     if not isinstance(description, str):
         doc.fail("expected a string", "description")
@@ -210,6 +226,15 @@ def parse_world(data, source: str = "<world>") -> FloorPlan:
                      path=source, wall_area=wall_area, free_space=free_space)
     _check_starts(plan, source)
     return plan
+
+
+def check_name(name: str, source: str, key: str) -> str:
+    """``name`` if it can be part of a file name (:data:`NAME_PATTERN`, not ``.`` or ``..``), else
+    an :class:`InputError` naming ``source`` and ``key``."""
+    if not NAME_PATTERN.fullmatch(name) or name in (".", ".."):
+        raise InputError(f"expected a name of letters, digits, '-', '_' and '.' (not '.' or '..'), got {name!r}",
+                         source=source, key=key)
+    return name
 
 
 def _parse_walls(doc: Reader) -> tuple[Wall, ...]:
@@ -251,6 +276,7 @@ def _parse_sources(doc: Reader) -> tuple[Source, ...]:
         raw_name = r.raw("name")
         name = str(raw_name) if isinstance(raw_name, (int, float)) and not isinstance(raw_name, bool) \
             else r.string("name")
+        check_name(name, doc.source, f"{r.key}.name")
         if any(s.name == name for s in sources):
             r.fail(f"duplicate source name '{name}': expected names to be unique", f"{r.key}.name")
         sources.append(Source(name=name, position=r.point("position"),
@@ -297,6 +323,8 @@ def _free_space(wall_area, walls, sources, source: str):
 
 
 def _check_starts(plan: FloorPlan, source: str) -> None:
+    """Every start can reach its source: each fixed start (used for every source in turn) every
+    source; without fixed starts, every source has a start region (sampled starts)."""
     for j, xy in enumerate(plan.start.positions):
         key = f"start.positions[{j}]"
         p = Point(xy)
@@ -309,16 +337,49 @@ def _check_starts(plan: FloorPlan, source: str) -> None:
         if not plan.is_reachable(xy):
             raise InputError(f"start {list(xy)} is unreachable: expected at least {plan.start.clearance:g} m "
                              "clearance from walls and a path to a source", source=source, key=key)
+        for s in plan.sources:
+            if not plan.is_reachable(xy, source=s.name):
+                raise InputError(f"start {list(xy)} cannot reach source '{s.name}': fixed starts are used for every "
+                                 f"source, expected a path to each with at least {plan.start.clearance:g} m "
+                                 "clearance from walls", source=source, key=key)
+    if plan.start.positions:
+        return
+    for i, s in enumerate(start_summary(plan)):
+        if not s["reachable"]:
+            raise InputError(f"source '{s['name']}' has no reachable free space at least {plan.start.min_distance:g} m "
+                             f"from it: expected room for sampled starts (with {plan.start.clearance:g} m clearance "
+                             "from walls) that can reach it", source=source, key=f"sources[{i}].position")
+
+
+def start_summary(plan: FloorPlan) -> list[dict]:
+    """Per source: ``name``, ``position``, whether the start rule's starts can reach it
+    (``reachable``) and, for sampled starts, the area they are drawn from (``start_area_m2``) and
+    their nearest and farthest distances from it (``start_distance_m``: [min, max], m)."""
+    rows = []
+    for s in plan.sources:
+        row = {"name": s.name, "position": list(s.position)}
+        if plan.start.positions:
+            row.update(reachable=all(plan.is_reachable(xy, source=s.name) for xy in plan.start.positions),
+                       start_area_m2=None, start_distance_m=None)
+        else:
+            region = plan.start_region(s.name)
+            far = region.area >= MIN_START_AREA_M2
+            corners = shapely.get_coordinates(region)
+            row.update(reachable=bool(far), start_area_m2=float(region.area), start_distance_m=[
+                float(region.distance(Point(s.position))), float(np.hypot(*(corners - s.position).T).max())]
+                if far else None)
+        rows.append(row)
+    return rows
 
 
 def sample_starts(plan: FloorPlan, source: Source, count: int, rng: np.random.Generator,
                   min_distance: float | None = None, clearance: float | None = None) -> np.ndarray:
-    """``count`` start points (m) drawn uniformly from the reachable free space, at least
-    ``min_distance`` (m, default the world's start rule) from ``source``; an ``(count, 2)`` array."""
+    """``count`` start points (m) drawn uniformly from ``source``'s start region
+    (:meth:`FloorPlan.start_region`: the free space from which it can be reached, at least
+    ``min_distance`` m, default the world's start rule, from it); an ``(count, 2)`` array."""
     min_distance = plan.start.min_distance if min_distance is None else min_distance
-    region = plan.reachable(clearance)
-    far = region.difference(Point(source.position).buffer(min_distance, quad_segs=32))
-    if far.is_empty or far.area < 1e-6:
+    far = plan.start_region(source.name, min_distance, clearance)
+    if far.is_empty or far.area < MIN_START_AREA_M2:
         raise InputError(f"no reachable free space at least {min_distance:g} m from source '{source.name}'",
                          source=plan.path or plan.name, key="start.min_distance")
     minx, miny, maxx, maxy = far.bounds

@@ -2,7 +2,8 @@
 
 A subcommand module defines ``HELP`` (one line), ``add_arguments(parser)`` and ``run(args) -> int``.
 Bad input anywhere below raises :class:`ffs_bullet.errors.InputError`; it is printed here as one
-line on stderr and the exit status is 2. With ``--json`` a command prints one JSON object as the
+line on stderr and the exit status is 2, and an output folder the command created and left empty
+is removed again. With ``--json`` a command prints one JSON object as the
 last line of stdout.
 """
 
@@ -70,7 +71,10 @@ def main(argv: list[str] | None = None) -> int:
         if not getattr(args, "_run", None):
             parser.print_help()
             return 2
-        return int(args._run(args) or 0)
+        from ..experiments.files import removed_if_empty_on_failure
+
+        with removed_if_empty_on_failure(getattr(args, "out", None)):
+            return int(args._run(args) or 0)
     except InputError as exc:
         print(f"ffs-bullet: error: {exc}", file=sys.stderr)
         return 2

@@ -1,5 +1,6 @@
-"""Atomic file writes (a kill leaves either the old file or the new one, never half of one) and
-output folders checked before any work."""
+"""Atomic file writes (a kill leaves either the old file or the new one, never half of one),
+output folders checked before any work, and folders a failed command created left behind
+only if it wrote something into them."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import io
 import os
 import secrets
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 from ..errors import InputError
@@ -52,6 +54,30 @@ def output_dir(path: str | Path, key: str = "--out") -> Path:
     os.close(fd)
     os.unlink(probe)
     return path
+
+
+@contextmanager
+def removed_if_empty_on_failure(path: str | Path | None):
+    """Run a block that may create the folder ``path`` (and missing parents); if the block
+    raises, the folders it created and left empty are removed again (deepest first) before the
+    exception goes on, so a rejected command leaves no empty output folder behind."""
+    if path is None:
+        yield
+        return
+    missing = []
+    folder = Path(path).absolute()
+    while not folder.exists() and folder != folder.parent:
+        missing.append(folder)
+        folder = folder.parent
+    try:
+        yield
+    except BaseException:
+        for folder in missing:
+            try:
+                folder.rmdir()
+            except OSError:  # not empty, or not there: keep what is
+                break
+        raise
 
 
 def csv_text(rows: list[dict]) -> str:

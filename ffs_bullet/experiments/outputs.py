@@ -31,11 +31,12 @@ def config_hash(spec: TrialSpec, settings: TrialSettings) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def trial_stem(spec: TrialSpec) -> str:
-    """The file name stem of a trial's outputs; a controller named by import path
-    (``pkg.mod:Class``) appears as ``pkg.mod-Class``."""
+def trial_stem(spec: TrialSpec, world: str) -> str:
+    """The file name stem of a trial's outputs in the world named ``world`` (its checked
+    ``name``, whatever file it came from); a controller named by import path (``pkg.mod:Class``)
+    appears as ``pkg.mod-Class``."""
     controller = re.sub(r"[^\w.-]+", "-", spec.controller)
-    return f"{Path(spec.world).stem}_{spec.source}_{controller}_s{spec.seed}_t{spec.trial}"
+    return f"{world}_{spec.source}_{controller}_s{spec.seed}_t{spec.trial}"
 
 
 def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Path, *, plot: bool = False,
@@ -50,7 +51,7 @@ def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Pa
     out_dir = Path(out_dir)
     log = TrajectoryLog(keep_frames=plot or bool(animate))
     result = run_trial(spec, settings, plan=plan, log=log)
-    path = Path(trajectory_path) if trajectory_path else out_dir / f"{trial_stem(spec)}.npz"
+    path = Path(trajectory_path) if trajectory_path else out_dir / f"{trial_stem(spec, plan.name)}.npz"
     meta = {"spec": describe(spec), "settings": describe(settings), "result": result.to_dict(),
             "version": __version__, "config_hash": config_hash(spec, settings), **(extra_meta or {})}
     log.save(path, meta)

@@ -66,7 +66,7 @@ def _tuples(value):
 
 def recording_path(spec: TrialSpec, folder: str | Path) -> Path:
     """Where :func:`record` writes ``spec``'s recording in ``folder``."""
-    return Path(folder) / f"{trial_stem(spec)}.npz"
+    return Path(folder) / f"{trial_stem(spec, load_world(spec.world).name)}.npz"
 
 
 def check_new(path: Path, force: bool) -> None:

@@ -43,7 +43,7 @@ def report(batch: Batch, run: BatchRun, folder: str | Path) -> dict:
     """The batch summary: figures per controller, then what this run did (timings last)."""
     return finite({
         "controllers": summarize(run.rows, list(batch.controllers), list(batch.sources)),
-        "world": batch.world, "sources": list(batch.sources), "trials_per_source": batch.trials, "seed": batch.seed,
+        "world": load_world(batch.world).name, "sources": list(batch.sources), "trials_per_source": batch.trials, "seed": batch.seed,
         **run_facts(run, batch.controllers, folder),
     })
 
@@ -65,8 +65,9 @@ def write_study(folder: str | Path, batch: Batch, run: BatchRun) -> dict:
     files = {name: str((folder / name).resolve()) for name in ("summary.json", "table.md", "table.csv",
                                                                 "histogram.png")}
     summary["files"] = files
-    paper = load_world(batch.world).name == PAPER_WORLD
-    atomic_write(folder / "histogram.png", histogram_png(run.rows, list(batch.controllers), batch.world))
+    world = load_world(batch.world).name
+    atomic_write(folder / "histogram.png", histogram_png(run.rows, list(batch.controllers), world))
+    paper = world == PAPER_WORLD
     table = table_rows(summary["controllers"], paper)
     atomic_write(folder / "table.csv", csv_text(table))
     atomic_write(folder / "table.md", markdown(summary, table, paper))

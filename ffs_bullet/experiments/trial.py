@@ -35,7 +35,8 @@ lower edge of the paper's [1, 5] bins, and no trial scores below 1.
 Randomness: one ``SeedSequence([seed, trial])`` per trial, split into independent streams for
 the start, the laser, the controller, the faults, the radio and the localization (the
 encoders' errors), so the same seed and trial give the same trajectory bit for bit, and the same
-start (and the same wheels) for every controller (a paired comparison). Each sensor draws from
+start (and the same wheels) for every controller (a paired comparison). The start stream is
+split once more by the source's name, so the sources of one world get starts of their own. Each sensor draws from
 its own stream (the radio's readings and their faults from ``radio``), so whether a radio reads
 at all (the oracle has none) shifts no other draw: a trial decided by someone else (an
 environment's agent that reads RSS) drives as the controller's trial would.
@@ -43,6 +44,7 @@ environment's agent that reads RSS) drives as the controller's trial would.
 
 from __future__ import annotations
 
+import hashlib
 import math
 import time
 from dataclasses import dataclass, field
@@ -167,28 +169,45 @@ class TrialResult:
         return dict(self.__dict__)
 
 
-def trial_streams(seed: int, trial: int) -> dict[str, np.random.Generator]:
-    """Independent generators for one trial, derived from ``SeedSequence([seed, trial])``."""
+def trial_streams(seed: int, trial: int, source: str) -> dict[str, np.random.Generator]:
+    """Independent generators for one trial, derived from ``SeedSequence([seed, trial])``; the
+    start stream is that sequence's start child spawned once more by ``source`` (a word of its
+    name's hash, the same in every process), so each source of a world has starts of its own."""
     children = np.random.SeedSequence([int(seed), int(trial)]).spawn(len(STREAMS))
+    start = children[STREAMS.index("start")]
+    word = int.from_bytes(hashlib.sha256(source.encode()).digest()[:4], "little")
+    children[STREAMS.index("start")] = np.random.SeedSequence(start.entropy, spawn_key=(*start.spawn_key, word))
     return {name: np.random.Generator(np.random.PCG64(ss)) for name, ss in zip(STREAMS, children)}
 
 
 def choose_start(plan: FloorPlan, source, spec: TrialSpec, rng: np.random.Generator) -> tuple[float, float, float]:
-    """The start pose: ``spec.start`` or the world's fixed starts in turn, else a uniform draw
-    from the reachable free space at least the world's ``min_distance`` from the source; the
-    heading is uniform. Both come from the start stream only."""
+    """The start pose: ``spec.start`` (checked: it must reach ``source`` and be at least the
+    world's ``min_distance`` from it) or the world's fixed starts in turn, else a uniform draw from
+    the source's start region (:meth:`FloorPlan.start_region`); the heading is uniform. Both
+    come from the start stream only."""
     yaw = float(rng.uniform(-math.pi, math.pi))
     if spec.start is not None:
         xy = spec.start
-        if not plan.is_reachable(xy):
-            where = "inside a wall" if plan.wall_area.covers(Point(xy)) else "not in the reachable free space"
-            raise InputError(f"start {list(xy)} is {where} of world '{plan.name}': expected a point with at least "
-                             f"{plan.start.clearance:g} m clearance from walls", key="--start")
+        _check_given_start(plan, source, xy)
     elif plan.start.positions:
         xy = plan.start.positions[spec.trial % len(plan.start.positions)]
     else:
         xy = tuple(sample_starts(plan, source, 1, rng)[0])
     return float(xy[0]), float(xy[1]), yaw
+
+
+def _check_given_start(plan: FloorPlan, source, xy) -> None:
+    if not plan.is_reachable(xy):
+        where = "inside a wall" if plan.wall_area.covers(Point(xy)) else "not in the reachable free space"
+        raise InputError(f"start {list(xy)} is {where} of world '{plan.name}': expected a point with at least "
+                         f"{plan.start.clearance:g} m clearance from walls", key="--start")
+    if not plan.is_reachable(xy, source=source.name):
+        raise InputError(f"start {list(xy)} cannot reach source '{source.name}' of world '{plan.name}': expected a "
+                         f"point with a path to it at least {plan.start.clearance:g} m clear of walls", key="--start")
+    distance = math.dist(xy, source.position)
+    if distance < plan.start.min_distance:
+        raise InputError(f"start {list(xy)} is {distance:.2f} m from source '{source.name}' of world '{plan.name}': "
+                         f"expected at least its start.min_distance, {plan.start.min_distance:g} m", key="--start")
 
 
 def run_trial(spec: TrialSpec, settings: TrialSettings = TrialSettings(), plan: FloorPlan | None = None,
@@ -223,7 +242,7 @@ class TrialSession:
         self.spec, self.settings = spec, settings
         self.plan = plan or load_world(spec.world)
         self.source = self.plan.source(spec.source)
-        self.streams = trial_streams(spec.seed, spec.trial)
+        self.streams = trial_streams(spec.seed, spec.trial, self.source.name)
         self.start = choose_start(self.plan, self.source, spec, self.streams["start"])
         self.controller = controller or make_controller(spec.controller, dict(spec.params))
         radio = _make_radio(self.plan, self.source, settings) if self.controller.uses_radio else None
