@@ -28,6 +28,7 @@ COMMANDS = {
     "bench": "bench",
     "worlds": "worlds",
     "generate-world": "generate_world",
+    "show-world": "show_world",
 }
 
 

@@ -43,7 +43,8 @@ def report(batch: Batch, run: BatchRun, folder: str | Path) -> dict:
     """The batch summary: figures per controller, then what this run did (timings last)."""
     return finite({
         "controllers": summarize(run.rows, list(batch.controllers), list(batch.sources)),
-        "world": load_world(batch.world).name, "sources": list(batch.sources), "trials_per_source": batch.trials, "seed": batch.seed,
+        "world": load_world(batch.world).name, "sources": list(batch.sources), "trials_per_source": batch.trials,
+        "seed": batch.seed,
         **run_facts(run, batch.controllers, folder),
     })
 

@@ -1,0 +1,1 @@
+"""Figures: floor plans, trajectories, map layers and animations (matplotlib, headless)."""
