@@ -63,7 +63,7 @@ def test_a_reset_without_seed_starts_the_next_trial_of_the_seed():
     plan = load_world("corridor")
     for trial, info in enumerate((first, second)):
         spec = TrialSpec(world="corridor", source="A", seed=4, trial=trial)
-        expected = choose_start(plan, plan.source("A"), spec, trial_streams(4, trial)["start"])
+        expected = choose_start(plan, plan.source("A"), spec, trial_streams(4, trial, "A")["start"])
         assert info["trial"] == trial and info["start"] == list(expected)
     env.close()
 
@@ -148,7 +148,7 @@ def test_bad_actions_are_refused_naming_the_field_and_the_episode_goes_on(action
     ({"start": [0.0, 1.0]}, r"options\['start'\]: start \[0.0, 1.0\] is inside a wall"),
     ({"start": [1.0]}, r"options\['start'\]: expected a pair of numbers"),
     ({"start": [math.nan, 1.0]}, r"options\['start'\]\[0\]: expected a finite number"),
-    ({"start": [26.0, 1.2]}, r"options\['start'\]: the trial ends before its first decision"),
+    ({"start": [26.0, 1.2]}, r"options\['start'\]: start \[26.0, 1.2\] is 0.20 m from source 'A'"),
     ({"wrld": "corridor"}, r"options\['wrld'\]: unknown option \(did you mean 'world'\?\)"),
 ])
 def test_bad_options_are_refused_naming_the_field(options, field):

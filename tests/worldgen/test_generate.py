@@ -198,6 +198,7 @@ def test_problem_names_what_is_wrong(make_world):
         {"polyline": [[4.12, 1.15], [4, 1.15], [4, 2], [0, 2]], "thickness": 0.1, "closed": False},
         {"from": [0, 0], "to": [0, 2], "thickness": 0.1},
         {"polyline": [[4.12, 0.8], [4.12, 0], [8, 0], [8, 2], [4.12, 2], [4.12, 1.15]], "thickness": 0.1}],
-        "sources": [{"name": "A", "position": [2, 1]}, {"name": "B", "position": [6, 1]}]}
+        "sources": [{"name": "A", "position": [2, 1]}, {"name": "B", "position": [6, 1]}],
+        "start": {"min_distance": 1.0}}  # a 4 m x 2 m box has no point 2 m from its centre
     plan = make_world(doc)
     assert "in 2 pieces" in problem(plan, [])
