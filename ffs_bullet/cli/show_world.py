@@ -3,8 +3,6 @@ draw it, without running a trial."""
 
 from __future__ import annotations
 
-from ..experiments.files import output_dir
-from ..world import load_world, resolve_world, start_summary
 from .common import add_json, add_out, emit_json
 
 HELP = "validate a world (a name or a YAML file), list its sources and start region, and draw it"
@@ -17,6 +15,9 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
+    from ..experiments.files import output_dir
+    from ..world import load_world, resolve_world, start_summary
+
     plan = load_world(args.world)
     sources = start_summary(plan)
     out = output_dir(args.out)
