@@ -47,7 +47,8 @@ def test_nearest_cell_prefers_one_on_the_same_side_of_a_wall(tmp_path, make_worl
     # two rooms split by a thin wall at x = 2; the antenna at x = 1.95 is nearer the cell at 2.1
     plan = make_world({"name": "two", "walls": [{"polyline": [[0, 0], [4, 0], [4, 1], [0, 1]], "closed": True},
                                                  {"from": [2, 0], "to": [2, 1], "thickness": 0.02}],
-                       "sources": [{"name": "L", "position": [1, 0.5]}, {"name": "R", "position": [3, 0.5]}]})
+                       "sources": [{"name": "L", "position": [1, 0.5]}, {"name": "R", "position": [3, 0.5]}],
+                       "start": {"min_distance": 0.5}})  # 2 m x 1 m rooms: no start 2 m from a source
     path = write_survey(tmp_path / "two.csv", [(1.7, 0.5, "L", -40), (2.1, 0.5, "L", -60)])
     sensor = make_radio_sensor(plan, plan.source("L"), RadioConfig(), survey=path)
     assert sensor.read(np.array([1.95, 0.5, 0.45]), np.random.default_rng(0))[0] == -40
