@@ -30,7 +30,10 @@ reason it would have had.
 The cost indicator (paper 4.2.2) is the travel to the source over the initial Euclidean
 distance, where the travel is the path driven plus the final straight distance to the source
 (inside the 0.6096 m success radius on success). A straight run therefore scores exactly 1, the
-lower edge of the paper's [1, 5] bins, and no trial scores below 1.
+lower edge of the paper's [1, 5] bins, and no trial scores below 1. Every trial reports it, failed
+ones too (where the batch figures leave it out, :mod:`.metrics`). ``geodesic_m`` is the shortest
+path from the start to the success radius (the oracle's, computed once when the trial is set up)
+and ``spl`` the trial's success weighted by path length, success x geodesic / max(path, geodesic).
 
 Randomness: one ``SeedSequence([seed, trial])`` per trial, split into independent streams for
 the start, the laser, the controller, the faults, the radio and the localization (the
@@ -51,13 +54,16 @@ import numpy as np
 from shapely.geometry import Point
 
 from ..controllers import TaskInfo, make_controller
+from ..controllers.oracle import OracleParams
 from ..errors import InputError
 from ..localization import LocalizationConfig, make_estimator
 from ..motion.driver import OBSTACLE_SCAN_RANGE_M, MotionConfig, StepDriver
 from ..motion.kinematics import limit_command, wheel_speeds, wrap_angle
+from ..paths import geodesic_distance
 from ..sim.lidar import Lidar, LidarConfig
 from ..sim.scene import Scene, SimConfig
 from ..world import SUCCESS_RADIUS_M, FloorPlan, load_world, sample_starts
+from .metrics import success_weighted
 from .recording import TrajectoryLog
 
 #: The trial's random streams in the order they are spawned (append only: a new one leaves the
@@ -156,6 +162,8 @@ class TrialResult:
     seed: int
     trial: int
     final_distance_m: float = math.nan
+    geodesic_m: float = math.nan  # shortest path from the start to the success radius
+    spl: float = 0.0  # success x geodesic_m / max(path_length_m, geodesic_m)
     localization: str = "truth"
     pose_error_m: dict = field(default_factory=dict)  # p50, p95, max of the believed position's error over the ticks
     heading_error_rad: dict = field(default_factory=dict)  # p95 of the believed heading's error over the ticks
@@ -189,6 +197,13 @@ def choose_start(plan: FloorPlan, source, spec: TrialSpec, rng: np.random.Genera
     else:
         xy = tuple(sample_starts(plan, source, 1, rng)[0])
     return float(xy[0]), float(xy[1]), yaw
+
+
+def start_geodesic(plan: FloorPlan, source, start) -> float:
+    """The shortest path (m) from ``start`` to the success radius around ``source``: the geodesic
+    the oracle follows (its clearance) less ``SUCCESS_RADIUS_M``, not below 0; ``inf`` if none."""
+    d = geodesic_distance(plan, (start[0], start[1]), source.position, clearance=OracleParams().clearance)
+    return max(0.0, d - SUCCESS_RADIUS_M)
 
 
 def run_trial(spec: TrialSpec, settings: TrialSettings = TrialSettings(), plan: FloorPlan | None = None,
@@ -225,6 +240,7 @@ class TrialSession:
         self.source = self.plan.source(spec.source)
         self.streams = trial_streams(spec.seed, spec.trial)
         self.start = choose_start(self.plan, self.source, spec, self.streams["start"])
+        self.geodesic = start_geodesic(self.plan, self.source, self.start)
         self.controller = controller or make_controller(spec.controller, dict(spec.params))
         radio = _make_radio(self.plan, self.source, settings) if self.controller.uses_radio else None
         self.task = TaskInfo(step_length=settings.step_length, success_radius=SUCCESS_RADIUS_M,
@@ -286,7 +302,7 @@ class TrialSession:
         if reason != "success" and info.get("source_discarded"):
             info["failure"] = reason
             reason = "source_discarded"
-        return self.loop.result(reason, self.spec, self.start, self.wall_start)
+        return self.loop.result(reason, self.spec, self.start, self.wall_start, self.geodesic)
 
     def close(self) -> None:
         self.scene.close()
@@ -469,7 +485,7 @@ class _Loop:
         if self.log is not None:
             self.log.tick(self.scene.time, true, v, w, left, right, est)
 
-    def result(self, reason: str, spec: TrialSpec, start, wall_start: float) -> TrialResult:
+    def result(self, reason: str, spec: TrialSpec, start, wall_start: float, geodesic: float) -> TrialResult:
         x, y, yaw = self.scene.pose()
         d0 = self.initial_distance
         final = math.hypot(x - self.goal[0], y - self.goal[1])
@@ -488,7 +504,8 @@ class _Loop:
             wall_time_s=time.perf_counter() - wall_start, steps=self.decisions, collisions=self.scene.collisions,
             final_pose=[x, y, yaw], start=list(start), world=self.plan.name, source=self.source.name,
             controller=self.controller.name, seed=spec.seed, trial=spec.trial,
-            final_distance_m=final, localization=self.estimator.mode,
+            final_distance_m=final, geodesic_m=geodesic,
+            spl=success_weighted(reason == "success", self.path_length, geodesic), localization=self.estimator.mode,
             pose_error_m={"p50": float(position[0]), "p95": float(position[1]), "max": float(position[2])},
             heading_error_rad={"p95": float(heading[1])}, faults=faults, info=self.info)
 
