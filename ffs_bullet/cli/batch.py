@@ -3,11 +3,14 @@ Fig. 11 histogram and tables written into the output folder."""
 
 from __future__ import annotations
 
+import math
+
 from ..config import did_you_mean, load_yaml
 from ..controllers import controller_class
 from ..errors import InputError
 from ..experiments.batch import Batch, SuiteBatch, run_batch
 from ..experiments.files import output_dir
+from ..experiments.metrics import RATIO_PENALTY
 from ..experiments.options import add_trial_options, check_seed, controller_params, settings_from_args
 from ..experiments.study import write_study
 from ..experiments.suite_study import write_suite_study
@@ -34,6 +37,10 @@ def add_arguments(p) -> None:
                    help="local worker processes or Ray tasks (pip install 'ffs-bullet[ray]')")
     add_out(p, "out/batch", "output folder (trials.jsonl, summary.json, tables, histogram); rerun with the same "
                             "arguments to resume, or with more --trials to extend")
+    p.add_argument("--ratio-penalty", type=float, default=RATIO_PENALTY, metavar="R",
+                   help="the ratio to the oracle a failed trial counts at in the summary's ci_ratio_oracle_* "
+                        f"figures (>= 1; reporting only, a batch can be summarised again with another; "
+                        f"default {RATIO_PENALTY:g})")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     add_json(p)
     add_trial_options(p)
@@ -41,6 +48,9 @@ def add_arguments(p) -> None:
 
 def run(args) -> int:
     controllers = parse_names(args.controllers, "--controllers")
+    if not (math.isfinite(args.ratio_penalty) and args.ratio_penalty >= 1):
+        raise InputError(f"expected a number >= 1 (a failure must not beat the oracle), got {args.ratio_penalty:g}",
+                         key="--ratio-penalty")
     params = batch_params(controllers, args.params, args.param)
     settings = settings_from_args(args)
     if args.suite:
@@ -59,7 +69,7 @@ def run(args) -> int:
         out = output_dir(args.out)
         write = write_study
     result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
-    summary = write(out, batch, result)
+    summary = write(out, batch, result, args.ratio_penalty)
     if args.json:
         emit_json(summary)
         return 0

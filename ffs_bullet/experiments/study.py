@@ -6,7 +6,8 @@ beside ours. Files are written atomically.
                   where the files are (``files``)
 ``histogram.png`` Fig. 11: a panel per controller, bins 0.4 wide on [0, 40]; the caption of a
                   panel counts what is not drawn (above 40, failed, errors)
-``table.md``, ``table.csv``  our figures (beside the paper's on its hallway)
+``table.md``, ``table.csv``  our figures (beside the paper's on its hallway), with 95 %
+                  intervals; ``table.md`` ends with a legend (:func:`legend`)
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ from pathlib import Path
 from ..world import load_world
 from .batch import Batch, BatchRun, finite
 from .files import atomic_write, csv_text
-from .metrics import BAND, SHOWN_MAX, cost, summarize
+from .bootstrap import LEVEL
+from .metrics import BAND, RATIO_PENALTY, REFERENCE, SHOWN_MAX, cost, summarize
 
 #: Fig. 11 of the paper and its text (50 trials x 3 sources per controller).
 PAPER = {
@@ -39,10 +41,11 @@ TITLES = {"ffs": "Force field search", "bayes": "Belief search (infotaxis on its
           "chemotaxis": "Chemotaxis", "ga": "Gradient ascent", "oracle": "Oracle (geodesic path, knows the map)"}
 
 
-def report(batch: Batch, run: BatchRun, folder: str | Path) -> dict:
+def report(batch: Batch, run: BatchRun, folder: str | Path, ratio_penalty: float = RATIO_PENALTY) -> dict:
     """The batch summary: figures per controller, then what this run did (timings last)."""
     return finite({
-        "controllers": summarize(run.rows, list(batch.controllers), list(batch.sources)),
+        "controllers": summarize(run.rows, list(batch.controllers), list(batch.sources), ratio_penalty),
+        "ratio_penalty": ratio_penalty,
         "world": batch.world, "sources": list(batch.sources), "trials_per_source": batch.trials, "seed": batch.seed,
         **run_facts(run, batch.controllers, folder),
     })
@@ -58,10 +61,11 @@ def run_facts(run: BatchRun, controllers, folder: str | Path) -> dict:
             "trial_wall_s_mean": {c: math.fsum(w) / len(w) if w else None for c, w in walls.items()}}
 
 
-def write_study(folder: str | Path, batch: Batch, run: BatchRun) -> dict:
-    """Write summary.json, histogram.png, table.md and table.csv into ``folder``; the summary."""
+def write_study(folder: str | Path, batch: Batch, run: BatchRun, ratio_penalty: float = RATIO_PENALTY) -> dict:
+    """Write summary.json, histogram.png, table.md and table.csv into ``folder``; the summary
+    (a failed trial's ratio to the oracle counts at ``ratio_penalty``)."""
     folder = Path(folder)
-    summary = report(batch, run, folder)
+    summary = report(batch, run, folder, ratio_penalty)
     files = {name: str((folder / name).resolve()) for name in ("summary.json", "table.md", "table.csv",
                                                                 "histogram.png")}
     summary["files"] = files
@@ -120,13 +124,19 @@ def _caption(rows: list[dict]) -> str:
 
 
 def table_rows(figures: dict, paper: bool = False) -> list[dict]:
-    """One row per controller: our figures and, with ``paper``, the paper's (None where it gives
-    none)."""
+    """One row per controller: our figures with their intervals (the ratio to the oracle when it
+    is in the batch) and, with ``paper``, the paper's (None where it gives none)."""
+    ratios = REFERENCE in figures
     out = []
     for c, f in figures.items():
         row = {"controller": c, "trials": f["trials"], "success_rate": f["success_rate"],
-               "cost_indicator_median": f["cost_indicator_median"], "cost_indicator_mean": f["cost_indicator_mean"],
-               "share_1_5": f["share_1_5"], "over_40": f["over_40"], "failed": f["trials"] - f["successes"]}
+               **bounds("success_rate", f), "cost_indicator_median": f["cost_indicator_median"],
+               **bounds("cost_indicator_median", f), "cost_indicator_mean": f["cost_indicator_mean"],
+               "share_1_5": f["share_1_5"], "over_40": f["over_40"], "failed": f["trials"] - f["successes"],
+               "spl": f["spl"]}
+        if ratios:
+            row.update(ci_ratio_oracle_mean=f["ci_ratio_oracle_mean"], **bounds("ci_ratio_oracle_mean", f),
+                       ci_ratio_oracle_median=f["ci_ratio_oracle_median"])
         if paper:
             theirs = PAPER.get(c, {})
             row.update(paper_share_1_5=theirs.get("share_1_5"), paper_over_40=theirs.get("over_40"),
@@ -135,30 +145,64 @@ def table_rows(figures: dict, paper: bool = False) -> list[dict]:
     return out
 
 
+def bounds(key: str, f: dict) -> dict:
+    """``KEY_ci95_low`` and ``KEY_ci95_high`` of the figure ``KEY``'s interval (None without one)."""
+    low, high = f.get(f"{key}_ci95") or (None, None)
+    return {f"{key}_ci95_low": low, f"{key}_ci95_high": high}
+
+
+def pct(v) -> str:
+    return "—" if v is None else f"{100 * v:.0f} %"
+
+
+def num(v) -> str:
+    return "—" if v is None else f"{v:.2f}"
+
+
+def with_interval(row: dict, key: str, fmt) -> str:
+    """A figure with its 95 % interval in brackets (``fmt`` formats each number)."""
+    low, high = row.get(f"{key}_ci95_low"), row.get(f"{key}_ci95_high")
+    text = fmt(row.get(key))
+    return text if low is None else f"{text} [{fmt(low)}, {fmt(high)}]"
+
+
+def legend(ratio_penalty: float, ratios: bool) -> list[str]:
+    """The lines that say what the tables' figures are."""
+    lines = ["Cost indicator: the path driven to the source over the initial straight distance (1 is a straight "
+             "run). The cost figures (median, mean, p90) are over the successful trials only; a failed trial has "
+             "none. In [1, 5]: the successful trials whose cost indicator is in [1, 5], over all trials. SPL: the "
+             "mean over all trials of success x geodesic / max(path driven, geodesic), the geodesic being the "
+             "shortest path from the start to the success radius (a failed trial counts 0)."]
+    if ratios:
+        lines.append(f"Ratio to the oracle: a trial's cost indicator over the oracle's from the same start; a "
+                     f"failed trial counts at {ratio_penalty:g}, and starts where the oracle failed are left out.")
+    lines.append(f"In brackets: {100 * LEVEL:.0f} % bootstrap intervals over the starts, paired across the "
+                 "controllers (the same resampled starts for each).")
+    return lines
+
+
 def markdown(summary: dict, table: list[dict], paper: bool = False) -> str:
-    """The table in Markdown (ours beside the paper's with ``paper``), then the per-source figures."""
-    def pct(v):
-        return "—" if v is None else f"{100 * v:.0f} %"
-
-    def num(v):
-        return "—" if v is None else f"{v:.2f}"
-
+    """The table in Markdown (ours beside the paper's with ``paper``), the per-source figures and
+    the legend."""
     def count(v, n):
         return "—" if v is None else f"{v}/{n}"
 
+    ratios = bool(table) and "ci_ratio_oracle_mean" in table[0]
     title = "Hallway study (paper Fig. 11)" if paper else "Batch"
     lines = [f"{title} on {summary['world']}: sources {', '.join(summary['sources'])}, "
              f"{summary['trials_per_source']} trials each, seed {summary['seed']}.", ""]
-    if paper:
-        lines += ["| controller | trials | success | median CI | mean CI | in [1, 5] | paper | above 40 | paper "
-                  "| failed | paper |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    else:
-        lines += ["| controller | trials | success | median CI | mean CI | in [1, 5] | above 40 | failed |",
-                  "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    head = ["controller", "trials", "success", "median cost indicator", "mean cost indicator", "SPL"]
+    head += ["mean ratio to the oracle"] if ratios else []
+    head += ["in [1, 5]", "paper", "above 40", "paper", "failed", "paper"] if paper else \
+        ["in [1, 5]", "above 40", "failed"]
+    lines += ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
     for r in table:
         n = r["trials"]
-        cells = [r["controller"], str(n), pct(r["success_rate"]), num(r["cost_indicator_median"]),
-                 num(r["cost_indicator_mean"]), pct(r["share_1_5"])]
+        cells = [r["controller"], str(n), with_interval(r, "success_rate", pct),
+                 with_interval(r, "cost_indicator_median", num), num(r["cost_indicator_mean"]), num(r["spl"])]
+        if ratios:
+            cells.append(with_interval(r, "ci_ratio_oracle_mean", num))
+        cells.append(pct(r["share_1_5"]))
         if paper:
             pn = r["paper_trials"]
             cells += [pct(r["paper_share_1_5"]), count(r["over_40"], n), count(r["paper_over_40"], pn),
@@ -166,10 +210,11 @@ def markdown(summary: dict, table: list[dict], paper: bool = False) -> str:
         else:
             cells += [count(r["over_40"], n), count(r["failed"], n)]
         lines.append("| " + " | ".join(cells) + " |")
-    lines += ["", "| controller | source | success | median CI | in [1, 5] | above 40 |",
-              "|---|---|---:|---:|---:|---:|"]
+    lines += ["", "| controller | source | success | median cost indicator | SPL | in [1, 5] | above 40 |",
+              "|---|---|---:|---:|---:|---:|---:|"]
     for c, f in summary["controllers"].items():
         for s, g in f.get("by_source", {}).items():
             lines.append(f"| {c} | {s} | {pct(g['success_rate'])} | {num(g['cost_indicator_median'])} | "
-                         f"{pct(g['share_1_5'])} | {g['over_40']} |")
+                         f"{num(g['spl'])} | {pct(g['share_1_5'])} | {g['over_40']} |")
+    lines += [""] + legend(summary.get("ratio_penalty", RATIO_PENALTY), ratios)
     return "\n".join(lines) + "\n"
