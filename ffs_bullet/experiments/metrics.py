@@ -164,7 +164,7 @@ def _paired(rows: list[dict], controllers: list[str], penalty: float) -> dict:
     ref = {pair_key(r): r for r in reference or []}
     out = {}
     for c in controllers:
-        mine = [r for r in rows if r.get("controller") == c]
+        mine = sorted((r for r in rows if r.get("controller") == c), key=lambda r: index[pair_key(r)])
         f = figures(mine)
         at = np.array([index[pair_key(r)] for r in mine], dtype=int)
         w = counts[:, at]

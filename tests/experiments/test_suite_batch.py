@@ -63,9 +63,11 @@ def test_summary_keeps_the_batch_keys_and_adds_worlds_and_kinds(study):
     rows = run.rows
     for world, w in summary["worlds"].items():
         mine = [r for r in rows if r["world"] == world]
-        oracle = {(r["source"], r["trial"]): r["cost_indicator"] for r in mine if r["controller"] == "oracle"}
+        oracle = {(r["source"], r["trial"]): r["cost_indicator"] for r in mine
+                  if r["controller"] == "oracle" and r["success"]}
         chem = [r for r in mine if r["controller"] == "chemotaxis"]
-        expect = statistics.median(r["cost_indicator"] / oracle[r["source"], r["trial"]] for r in chem)
+        expect = statistics.median(r["cost_indicator"] / oracle[r["source"], r["trial"]] if r["success"] else 10.0
+                                   for r in chem if (r["source"], r["trial"]) in oracle)
         f = w["controllers"]["chemotaxis"]
         assert f["ci_ratio_oracle_median"] == pytest.approx(expect)
         assert f["trials"] == len(chem) and f["success_rate"] == sum(r["success"] for r in chem) / len(chem)
@@ -100,7 +102,7 @@ def test_ratio_and_p90_figures_by_hand():
     s = summarize(rows, ["oracle", "x"])["x"]
     assert s["ci_ratio_oracle_median"] == 2.0 and s["ci_ratio_oracle_pairs"] == 3
     assert s["ci_ratio_oracle_p90"] == pytest.approx(np.percentile([1.5, 2.0, 4.0], 90))
-    assert s["cost_indicator_p90"] == pytest.approx(np.percentile([2.0, 3.0, 6.0, 60.0], 90))
+    assert s["cost_indicator_p90"] == pytest.approx(np.percentile([2.0, 3.0, 6.0], 90))  # successes only
     assert p90([]) is None and p90([3.0]) == 3.0
     assert "ci_ratio_oracle_median" not in summarize(rows, ["x"])["x"]  # no oracle in the batch
     assert figures(x)["trials"] == 5

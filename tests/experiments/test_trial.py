@@ -3,7 +3,8 @@ import pytest
 
 from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.recording import TrajectoryLog
-from ffs_bullet.experiments.trial import Budget, TrialSession, TrialSettings, TrialSpec, run_trial
+from ffs_bullet.experiments.trial import Budget, TrialSession, TrialSettings, TrialSpec, run_trial, start_geodesic
+from ffs_bullet.world import SUCCESS_RADIUS_M, load_world
 
 
 def run_logged(spec, settings=TrialSettings()):
@@ -58,6 +59,22 @@ def test_fixed_start_and_budget_failure():
     assert not result.success and result.reason == "travel_budget"
     assert result.start[:2] == [3.0, 1.0]
     assert 2.0 < result.path_length_m < 2.5
+    assert result.geodesic_m == pytest.approx(26.0 - 3.0 - SUCCESS_RADIUS_M, abs=1e-6) and result.spl == 0.0
+
+
+def test_the_geodesic_is_the_straight_corridor_distance_to_the_success_radius():
+    plan = load_world("corridor")
+    b = plan.source("B")  # at (15, 1) in a straight corridor
+    assert start_geodesic(plan, b, (3.0, 1.0, 0.0)) == pytest.approx(12.0 - 0.6096, abs=1e-6)
+    assert start_geodesic(plan, b, (20.0, 1.2, 2.0)) == pytest.approx(np.hypot(5.0, 0.2) - 0.6096, abs=1e-6)
+    assert start_geodesic(plan, b, (15.3, 1.0, 0.0)) == 0.0  # inside the success radius
+
+
+def test_a_straight_oracle_run_has_spl_near_1():
+    result = run_trial(TrialSpec(world="corridor", source="B", controller="oracle", seed=0))
+    assert result.success and result.geodesic_m == pytest.approx(12.0 - 0.6096, abs=1e-6)
+    assert result.spl == pytest.approx(result.geodesic_m / max(result.path_length_m, result.geodesic_m))
+    assert 0.98 < result.spl <= 1.0
 
 
 def test_start_inside_a_wall_is_refused():

@@ -135,11 +135,15 @@ def test_scenario_set_errors_name_the_file_and_key(change, message):
 
 def test_objective_counts_failures_at_the_penalty():
     ok = {"success": True, "cost_indicator": 2.0}
+    slow_ok = {"success": True, "cost_indicator": 80.0}
     slow_fail = {"success": False, "cost_indicator": 70.0}
     quick_fail = {"success": False, "cost_indicator": 3.0}
+    give_up = {"success": False, "cost_indicator": 1.0}
     error = {"success": False, "cost_indicator": None, "status": "error"}
     obj = Objective(failure_penalty=50)
-    assert [obj.score(r) for r in (ok, slow_fail, quick_fail, error)] == [2.0, 70.0, 50.0, 50.0]
+    assert [obj.score(r) for r in (ok, slow_ok, slow_fail, quick_fail, give_up, error)] == [2.0, 50.0, 70.0, 50.0,
+                                                                                             50.0, 50.0]
+    assert max(obj.score(r) for r in (ok, slow_ok)) <= min(obj.score(r) for r in (slow_fail, give_up, error))
     assert obj.value([ok, quick_fail]) == 26.0
     assert Objective(statistic="median").value([ok, ok, quick_fail]) == 2.0
 

@@ -56,10 +56,11 @@ MAX_STARTS = 1000
 @dataclass(frozen=True)
 class Objective:
     """What a study minimises: ``statistic`` (mean or median) of the trials' scores. A successful
-    trial scores its cost indicator; a failed one max(``failure_penalty``, its cost indicator when
-    it stopped), and a trial that raised (an error row) the penalty. The penalty is a cost
-    indicator (dimensionless, >= 1); the default 60 is what a trial that drives its whole default
-    travel budget (60 x the initial distance) would score."""
+    trial scores its cost indicator, capped at ``failure_penalty``; a failed one max(``failure_penalty``,
+    its cost indicator when it stopped), and a trial that raised (an error row) the penalty. So a
+    failed trial never scores better than a success, however early it gave up. The penalty is a
+    cost indicator (dimensionless, >= 1); the default 60 is what a trial that drives its whole
+    default travel budget (60 x the initial distance) would score."""
 
     statistic: str = "mean"
     failure_penalty: float = 60.0
@@ -76,7 +77,7 @@ class Objective:
         ci = row.get("cost_indicator")
         finite = isinstance(ci, (int, float)) and math.isfinite(ci)
         if row.get("success") and finite:
-            return float(ci)
+            return min(float(ci), self.failure_penalty)
         return max(self.failure_penalty, float(ci)) if finite else self.failure_penalty
 
     def value(self, rows: list[dict]) -> float:
@@ -87,8 +88,8 @@ class Objective:
         return math.fsum(scores) / len(scores) if self.statistic == "mean" else statistics.median(scores)
 
     def describe(self) -> str:
-        return (f"{self.statistic} over the trials of the cost indicator; a failed trial counts "
-                f"max({self.failure_penalty:g}, its cost indicator)")
+        return (f"{self.statistic} over the trials of the cost indicator (at most {self.failure_penalty:g} for a "
+                f"success); a failed trial counts max({self.failure_penalty:g}, its cost indicator)")
 
 
 @dataclass(frozen=True)
