@@ -11,7 +11,9 @@ from ffs_bullet import WORLDS_DIR
 from ffs_bullet.cli import main
 from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.batch import Batch, run_batch
-from ffs_bullet.experiments.study import write_study
+from ffs_bullet.experiments.files import csv_text
+from ffs_bullet.experiments.metrics import summarize
+from ffs_bullet.experiments.study import markdown, table_rows, write_study
 from ffs_bullet.experiments.trial import Budget, TrialSettings
 from ffs_bullet.sim.scene import SimConfig
 
@@ -72,3 +74,29 @@ def test_batch_says_where_it_wrote_its_files(tmp_path, capsys):
     assert lines[-3] == f"summary: {tmp_path.resolve() / 'summary.json'}"
     assert lines[-2] == f"tables: {tmp_path.resolve() / 'table.md'}, {tmp_path.resolve() / 'table.csv'}"
     assert lines[-1] == f"histogram: {tmp_path.resolve() / 'histogram.png'}"
+
+
+def test_the_table_says_cost_indicator_in_full_scores_a_give_up_as_failed_and_ends_with_its_legend():
+    rows = [{"world": "w", "source": "A", "trial": t, "controller": c, "success": c == "oracle",
+             "reason": "success" if c == "oracle" else "gave_up", "cost_indicator": 1.0 + 0.1 * t,
+             "path_length_m": 10.0, "geodesic_m": 10.0} for c in ("giveup", "oracle") for t in range(2)]
+    figures = summarize(rows, ["giveup", "oracle"], ["A"], ratio_penalty=7.0)
+    summary = {"controllers": figures, "world": "w", "sources": ["A"], "trials_per_source": 2, "seed": 0,
+               "ratio_penalty": 7.0}
+    table = table_rows(figures)
+    text = markdown(summary, table)
+    assert "CI" not in text and "| median cost indicator |" in text
+    assert "| giveup | 2 | 0 % [0 %, 0 %] | — | — | 0.00 | 7.00 [7.00, 7.00] | 0 % | 0/2 | 2/2 |" in text
+    assert "| oracle | 2 | 100 % [100 %, 100 %] | 1.05 [1.00, 1.10] | 1.05 | 1.00 | 1.00 [1.00, 1.00] |" in text
+    legend = text.split("\n\n")[-1]
+    assert "over the successful trials only" in legend and "a failed trial counts at 7" in legend
+    assert "SPL" in legend and "In [1, 5]" in legend and "straight run" in legend
+    assert {"success_rate_ci95_low", "cost_indicator_median_ci95_high", "spl"} <= set(csv_text(table).split("\n")[0]
+                                                                                     .split(","))
+
+
+def test_a_ratio_penalty_below_1_is_refused_before_any_file_is_written(tmp_path, capsys):
+    out = tmp_path / "never"
+    assert main(["batch", "--world", "corridor", "--controllers", "oracle", "--ratio-penalty", "0.5",
+                 "--out", str(out)]) == 2
+    assert "--ratio-penalty" in capsys.readouterr().err and not out.exists()
