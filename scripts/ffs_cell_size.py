@@ -3,7 +3,7 @@
 Halving the cell side quadruples the cells of C and doubles the pieces of B; the decision's
 own work (discarded area, forces, motion target) must grow no faster than that. Prints, per cell
 size, the median decision time (ms), the median number of candidate and discarded cells per
-decision, and the trials' success and median cost indicator.
+decision, and the trials' success and median cost indicator (over the successful trials).
 
     python scripts/ffs_cell_size.py [--sizes 0.2,0.1] [--trials 3]
 """
@@ -54,9 +54,10 @@ def main() -> None:
         FFSController.decide = original
         cells, ms = statistics.median(timer.cells), statistics.median(timer.ms)
         ok = sum(r.success for r in results) / len(results)
-        cost = statistics.median(r.cost_indicator for r in results)
+        won = [r.cost_indicator for r in results if r.success]  # a failed trial has no cost
+        cost = f"{statistics.median(won):.2f}" if won else "—"
         per_cell = 1000 * ms / max(cells, 1)
-        print(f"| {size:g} | {cells:.0f} | {ms:.2f} | {per_cell:.2f} | {100 * ok:.0f} % | {cost:.2f} |")
+        print(f"| {size:g} | {cells:.0f} | {ms:.2f} | {per_cell:.2f} | {100 * ok:.0f} % | {cost} |")
 
 
 if __name__ == "__main__":

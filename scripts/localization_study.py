@@ -26,6 +26,8 @@ import numpy as np  # noqa: E402
 
 from ffs_bullet import __version__  # noqa: E402
 from ffs_bullet.experiments.batch import Batch, run_batch  # noqa: E402
+from ffs_bullet.experiments.metrics import RATIO_PENALTY  # noqa: E402
+from ffs_bullet.experiments.metrics import ratio as paired_ratio  # noqa: E402
 from ffs_bullet.experiments.trial import TrialSettings  # noqa: E402
 from ffs_bullet.localization import MODES, LocalizationConfig, MatcherConfig  # noqa: E402
 from ffs_bullet.world import load_world  # noqa: E402
@@ -103,11 +105,13 @@ def markdown(rows: list[dict]) -> str:
         truth = {(r["source"], r["trial"]): r for r in rows if r["world"] == world and r["localization"] == "truth"}
         for mode in dict.fromkeys(r["localization"] for r in rows if r["world"] == world):
             mine = [r for r in rows if r["world"] == world and r["localization"] == mode]
-            ci = [r["cost_indicator"] for r in mine if r["cost_indicator"] is not None]
-            pairs = np.array([(r["cost_indicator"], truth[(r["source"], r["trial"])]["cost_indicator"]) for r in mine
-                              if (r["source"], r["trial"]) in truth and r["cost_indicator"] is not None], dtype=float)
+            ci = [r["cost_indicator"] for r in mine if r["success"]]
+            both = [(r, truth[(r["source"], r["trial"])]) for r in mine if (r["source"], r["trial"]) in truth]
+            pairs = np.array([(r["cost_indicator"], t["cost_indicator"]) for r, t in both
+                              if r["success"] and t["success"]], dtype=float).reshape(-1, 2)
             ratio, low, high = ratio_of_medians(pairs)
-            per_start = float(np.median(pairs[:, 0] / pairs[:, 1])) if len(pairs) else math.nan
+            per = [v for v in (paired_ratio(r, t) for r, t in both) if v is not None]
+            per_start = float(np.median(per)) if per else math.nan
             p95 = [100 * r["pose_error_p95_m"] for r in mine if r["pose_error_p95_m"] is not None]
             h95 = [math.degrees(r["heading_error_p95_rad"]) for r in mine if r["heading_error_p95_rad"] is not None]
             worst = max((100 * r["pose_error_max_m"] for r in mine if r["pose_error_max_m"] is not None), default=0)
@@ -118,10 +122,14 @@ def markdown(rows: list[dict]) -> str:
             success = sum(r["success"] for r in mine)
             lines.append(
                 f"| {world} | {mode} | {len(mine)} | {success}/{len(mine)} ({100 * success / len(mine):.0f} %) | "
-                f"{statistics.median(ci):.2f} | {ratio:.2f} [{low:.2f}, {high:.2f}] | {per_start:.2f} | "
+                f"{statistics.median(ci) if ci else math.nan:.2f} | {ratio:.2f} [{low:.2f}, {high:.2f}] | "
+                f"{per_start:.2f} | "
                 f"{statistics.median(p95):.1f}, {max(p95):.1f} | "
                 f"{statistics.median(h95):.2f}, {max(h95):.2f} | {worst:.1f} | {rejected} | {ms_text} |")
-    return "\n".join(lines) + f"\n\nffs-bullet {__version__}; CI: cost indicator; errors over every control tick.\n"
+    return "\n".join(lines) + (f"\n\nffs-bullet {__version__}; CI: cost indicator, over the successful trials (the "
+                                f"median ratio: starts where both succeeded); per start, a failed trial counts at "
+                                f"{RATIO_PENALTY:g} x truth's, starts where truth failed are left out; errors over "
+                                "every control tick.\n")
 
 
 def ratio_of_medians(pairs: np.ndarray, resamples: int = 2000) -> tuple[float, float, float]:

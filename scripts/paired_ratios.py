@@ -1,12 +1,15 @@
 """Paired figures of controllers against the oracle from one or more batches' trials.jsonl.
 
 usage: python scripts/paired_ratios.py OUT.png TRIALS_JSONL [TRIALS_JSONL ...] [--controllers bayes,ffs]
+       [--ratio-penalty 10]
 
-Trials are paired by (world, source, trial). For each controller it prints, over the paired
-starts, the success rate, the mean, median and 90th percentile of the ratio cost indicator /
-the oracle's cost indicator, the share of cost indicators in [1, 5] and, when FFS is in the
-batch, the share of starts where the controller's path is shorter than FFS's; and it draws the
-ratios' histograms and the ratio against the start's distance from the source (OUT.png).
+Trials are paired by (world, source, trial). For each controller it prints, over the starts
+where the oracle succeeded, the success rate, the mean, median and 90th percentile of the ratio
+cost indicator / the oracle's cost indicator (a failed trial counting at the ratio penalty, as in
+a batch's summary), the share of successful cost indicators in [1, 5] and, when FFS is in the
+batch, the share of starts where the controller succeeded with a path shorter than FFS's (or
+FFS failed); and it draws the ratios' histograms and the ratio against the start's distance from
+the source (OUT.png).
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ import json
 import math
 
 import numpy as np
+
+from ffs_bullet.experiments.metrics import RATIO_PENALTY, in_band, ratio
 
 
 def paired(paths: list[str]) -> dict:
@@ -31,16 +36,21 @@ def paired(paths: list[str]) -> dict:
     return runs
 
 
-def figures(runs: dict, name: str) -> dict:
-    mine = [v for v in runs.values() if name in v and "oracle" in v]
-    ratios = np.array([v[name]["cost_indicator"] / v["oracle"]["cost_indicator"] for v in mine])
-    ci = np.array([v[name]["cost_indicator"] for v in mine])
-    out = {"starts": len(mine), "success": float(np.mean([v[name]["success"] for v in mine])),
+def starts(runs: dict, name: str) -> list[dict]:
+    """The paired starts of ``name`` where the oracle succeeded."""
+    return [v for v in runs.values() if name in v and "oracle" in v and v["oracle"].get("success")]
+
+
+def figures(runs: dict, name: str, penalty: float) -> dict:
+    mine = starts(runs, name)
+    ratios = np.array([ratio(v[name], v["oracle"], penalty) for v in mine])
+    out = {"starts": len(mine), "success": float(np.mean([bool(v[name]["success"]) for v in mine])),
            "ratio_mean": float(ratios.mean()), "ratio_median": float(np.median(ratios)),
-           "ratio_p90": float(np.sort(ratios)[int(0.9 * (len(ratios) - 1))]),
-           "in_1_5": float(np.mean((ci >= 1) & (ci <= 5)))}
+           "ratio_p90": float(np.percentile(ratios, 90)), "in_1_5": float(np.mean([in_band(v[name]) for v in mine]))}
     if name != "ffs":
-        beats = [v[name]["path_length_m"] < v["ffs"]["path_length_m"] for v in mine if "ffs" in v]
+        beats = [bool(v[name]["success"]) and (not v["ffs"]["success"]
+                                              or v[name]["path_length_m"] < v["ffs"]["path_length_m"])
+                 for v in mine if "ffs" in v]
         if beats:
             out["shorter_than_ffs"] = float(np.mean(beats))
     return out
@@ -51,6 +61,8 @@ def main() -> None:
     ap.add_argument("out")
     ap.add_argument("trials", nargs="+")
     ap.add_argument("--controllers", default="bayes,ffs")
+    ap.add_argument("--ratio-penalty", type=float, default=RATIO_PENALTY,
+                    help="the ratio a failed trial counts at (default %(default)g)")
     args = ap.parse_args()
     import matplotlib
     matplotlib.use("Agg")
@@ -61,13 +73,13 @@ def main() -> None:
     fig, (hist, scatter) = plt.subplots(1, 2, figsize=(11, 4))
     top = 1.0
     for name in names:
-        f = figures(runs, name)
+        f = figures(runs, name, args.ratio_penalty)
         print(f"{name}: {f['starts']} starts, success {f['success']:.2f}, ratio to the oracle mean "
               f"{f['ratio_mean']:.2f} median {f['ratio_median']:.2f} p90 {f['ratio_p90']:.2f}, in [1,5] "
               f"{f['in_1_5']:.2f}" + (f", shorter than ffs {f['shorter_than_ffs']:.2f}" if "shorter_than_ffs" in f
                                       else ""))
-        mine = [v for v in runs.values() if name in v and "oracle" in v]
-        ratios = np.array([v[name]["cost_indicator"] / v["oracle"]["cost_indicator"] for v in mine])
+        mine = starts(runs, name)
+        ratios = np.array([ratio(v[name], v["oracle"], args.ratio_penalty) for v in mine])
         start = np.array([v["oracle"]["initial_distance_m"] for v in mine])
         top = max(top, float(np.percentile(ratios, 98)))
         label = f"{name} (mean {f['ratio_mean']:.2f})"
@@ -81,7 +93,8 @@ def main() -> None:
     scatter.set_ylim(0.9, min(max(2.0, top * 1.1), 12.0) if math.isfinite(top) else 12.0)
     scatter.axhline(1.4, color="grey", lw=0.8, ls="--")
     scatter.legend()
-    fig.suptitle(f"{len(runs)} paired starts")
+    fig.suptitle(f"{len(runs)} paired starts; a failed trial counts at {args.ratio_penalty:g} x the oracle, "
+                 "starts the oracle failed are left out")
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
     print(f"wrote {args.out}")

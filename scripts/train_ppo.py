@@ -113,14 +113,14 @@ def evaluate(args, settings, model, norm_path) -> list[dict]:
 
 
 def summarise(rows: list[dict]) -> dict:
+    from ffs_bullet.experiments.metrics import figures
+
     out = {}
     for name in dict.fromkeys(r["policy"] for r in rows):
-        mine = [r for r in rows if r["policy"] == name]
-        ci = np.array([r["cost_indicator"] for r in mine])
-        out[name] = {"trials": len(mine), "success_rate": float(np.mean([r["success"] for r in mine])),
-                     "cost_indicator_median": float(np.median(ci)),
-                     "share_1_5": float(np.mean((ci >= 1) & (ci <= 5))),
-                     "reasons": {k: sum(r["reason"] == k for r in mine) for k in sorted({r["reason"] for r in mine})}}
+        f = figures([r for r in rows if r["policy"] == name])  # cost figures over the successes only
+        out[name] = {"trials": f["trials"], "success_rate": f["success_rate"],
+                     "cost_indicator_median": f["cost_indicator_median"], "share_1_5": f["share_1_5"],
+                     "reasons": f["failures"] | ({"success": f["successes"]} if f["successes"] else {})}
     return out
 
 
@@ -134,7 +134,9 @@ def figure(rows: list[dict], path: Path, title: str) -> None:
         ok = [r["success"] for r in rows if r["policy"] == name]
         x = i + np.linspace(-0.15, 0.15, len(ci))
         ax.scatter(x, ci, c=["#1f7f3f" if s else "#c03030" for s in ok], s=18, zorder=3)
-        ax.hlines(np.median(ci), i - 0.3, i + 0.3, color="black", zorder=4)
+        won = [c for c, s in zip(ci, ok) if s]
+        if won:
+            ax.hlines(np.median(won), i - 0.3, i + 0.3, color="black", zorder=4)
     ax.set_xticks(range(len(names)), names)
     ax.set_yscale("log")
     ax.set_ylabel("cost indicator (log; green: success)")
@@ -183,10 +185,10 @@ def main(argv: list[str] | None = None) -> int:
     figure(rows, out / "eval.png", f"{args.world} source {args.source}: PPO after {trained} steps, FFS, random; "
                                    f"{args.held_out} held-out starts")
     print(f"PPO trained for {trained} steps in {seconds:.0f} s; held-out starts: {args.held_out}")
-    print(f"{'policy':>8} {'success':>8} {'median CI':>10} {'CI in [1,5]':>12}  reasons")
+    print(f"{'policy':>8} {'success':>8} {'median cost':>12} {'in [1,5]':>9}  reasons  (cost over successes only)")
     for name, s in summary["policies"].items():
-        print(f"{name:>8} {s['success_rate']:>8.0%} {s['cost_indicator_median']:>10.2f} {s['share_1_5']:>12.0%}  "
-              f"{s['reasons']}")
+        median = "-" if s["cost_indicator_median"] is None else f"{s['cost_indicator_median']:.2f}"
+        print(f"{name:>8} {s['success_rate']:>8.0%} {median:>12} {s['share_1_5']:>9.0%}  {s['reasons']}")
     print(f"files in {out}")
     return 0
 
