@@ -29,12 +29,35 @@ def did_you_mean(name: str, choices: Iterable[str]) -> str:
     return f" (did you mean '{close[0]}'?)" if close and close[0] != text else ""
 
 
-#: libyaml's safe loader where PyYAML was built with it (the same documents, several times faster).
-SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+class _StrictLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """The safe loader (libyaml's where PyYAML was built with it: the same documents, several
+    times faster) that refuses a mapping with the same key twice instead of keeping the last."""
+
+    def construct_mapping(self, node, deep=False):
+        if isinstance(node, yaml.MappingNode):
+            seen = {}
+            for key_node, _ in node.value:
+                if key_node.tag == "tag:yaml.org,2002:merge":
+                    continue
+                key = self.construct_object(key_node, deep=deep)
+                try:
+                    first = seen.get(key)
+                except TypeError:  # an unhashable key: the base class says so
+                    continue
+                if first is not None:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"duplicate key '{key}' (first on line {first})", key_node.start_mark)
+                seen[key] = key_node.start_mark.line + 1
+        return super().construct_mapping(node, deep=deep)
+
+
+#: The loader of every YAML document the project reads: safe, and strict about duplicate keys.
+SAFE_LOADER = _StrictLoader
 
 
 def parse_yaml(text: str) -> Any:
-    """Parse YAML text with the safe loader (no arbitrary objects)."""
+    """Parse YAML text with the safe loader (no arbitrary objects; a key twice in one mapping is
+    a :class:`yaml.YAMLError`)."""
     return yaml.load(text, Loader=SAFE_LOADER)
 
 

@@ -3,10 +3,12 @@ Fig. 11 histogram and tables written into the output folder."""
 
 from __future__ import annotations
 
+import sys
+
 from ..config import did_you_mean, load_yaml
 from ..controllers import controller_class
 from ..errors import InputError
-from ..experiments.batch import Batch, SuiteBatch, run_batch
+from ..experiments.batch import Batch, SuiteBatch, check_backend, run_batch
 from ..experiments.files import output_dir
 from ..experiments.options import add_trial_options, check_seed, controller_params, settings_from_args
 from ..experiments.study import write_study
@@ -34,6 +36,12 @@ def add_arguments(p) -> None:
                    help="local worker processes or Ray tasks (pip install 'ffs-bullet[ray]')")
     add_out(p, "out/batch", "output folder (trials.jsonl, summary.json, tables, histogram); rerun with the same "
                             "arguments to resume, or with more --trials to extend")
+    again = p.add_mutually_exclusive_group()
+    again.add_argument("--fresh", action="store_true",
+                       help="start again in --out: discard the trials and batch.json there (no other file), e.g. "
+                            "after the controllers' code changed, which a resumed batch refuses")
+    again.add_argument("--retry-failed", action="store_true",
+                       help="run the trials recorded as errors (trials that raised) again, replacing their rows")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     add_json(p)
     add_trial_options(p)
@@ -42,10 +50,11 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     controllers = parse_names(args.controllers, "--controllers")
     params = batch_params(controllers, args.params, args.param)
-    settings = settings_from_args(args)
+    check_backend(args.backend)
     if args.suite:
         if args.world != DEFAULT_WORLD or args.source is not None:
             raise InputError("a suite names its worlds and sources: leave --world and --source out", key="--suite")
+        settings = settings_from_args(args)
         out = output_dir(args.out)  # generated worlds go into OUT/worlds
         suite = load_suite(resolve_suite(args.suite), out / "worlds")
         batch = SuiteBatch(suite=suite, controllers=tuple(controllers), trials=args.trials, seed=check_seed(args.seed),
@@ -54,15 +63,18 @@ def run(args) -> int:
     else:
         plan = load_world(args.world)
         sources = sources_of(plan, args.source)
+        settings = settings_from_args(args, plan, sources)
         batch = Batch(world=args.world, controllers=tuple(controllers), sources=tuple(sources), trials=args.trials,
                       seed=check_seed(args.seed), params=params, settings=settings)
         out = output_dir(args.out)
         write = write_study
-    result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress)
+    result = run_batch(batch, out, workers=args.workers, backend=args.backend, progress=not args.no_progress,
+                       fresh=args.fresh, retry_failed=args.retry_failed)
     summary = write(out, batch, result)
+    status = report_errors(result.rows)
     if args.json:
         emit_json(summary)
-        return 0
+        return status
     print((out / "table.md").read_text().rstrip())
     rate = summary["trials_per_min"]
     print(f"{summary['computed']} trials run, {summary['skipped']} resumed from {out}/trials.jsonl"
@@ -73,7 +85,20 @@ def run(args) -> int:
     print(f"histogram: {files['histogram.png']}")
     if "ratio_by_kind.png" in files:
         print(f"ratios by kind: {files['ratio_by_kind.png']}")
-    return 0
+    return status
+
+
+def report_errors(rows: list[dict]) -> int:
+    """Print each trial recorded as an error (it raised, or its worker died, twice) on stderr, a
+    line each with its last exception; the batch's exit status: 1 if there was one, else 0."""
+    errors = [r for r in rows if r.get("status") == "error"]
+    for r in errors:
+        print(f"ffs-bullet: error: trial {r['trial']} of {r['controller']} on {r['world']}, source {r['source']}: "
+              f"{' '.join((r.get('errors') or ['unknown error'])[-1].split())}", file=sys.stderr)
+    if errors:
+        print(f"ffs-bullet: {len(errors)} trial{'s' if len(errors) != 1 else ''} raised; fix the cause and rerun "
+              "with --retry-failed to run them again", file=sys.stderr)
+    return 1 if errors else 0
 
 
 def batch_params(controllers: list[str], params_file: str | None, overrides: list[str] | None) -> tuple:

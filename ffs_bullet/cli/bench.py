@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import tempfile
 
+from ..errors import InputError
 from ..experiments.bench import batch_throughput, closed_loop_vs_physics, lidar_scan_ms, peak_rss_mb, setup_seconds
 from ..experiments.options import add_trial_options, settings_from_args
 from ..world import load_world
+from .batch import batch_params
 from .common import add_json, add_source, add_workers, add_world, emit_json, sources_of
 
+#: The controllers bench times (FFS, the oracle, bayes); ``--param`` and ``--params`` apply to them.
+TIMED = ("ffs", "oracle", "bayes")
 HELP = ("print speed figures: real-time factors, overhead, set-up, laser, radio, FFS and bayes decisions, "
         "throughput, memory")
 
@@ -40,25 +44,28 @@ def env_steps_per_second(world: str, steps: int) -> dict:
 def run(args) -> int:
     from ..radio import rss_points_per_second
 
-    settings = settings_from_args(args)
-    sources = sources_of(load_world(args.world), args.source)
-    seeds = range(max(1, args.seeds))
+    if args.seeds < 1:
+        raise InputError(f"expected at least 1 seeded trial per source, got {args.seeds}", key="--seeds")
+    plan = load_world(args.world)
+    sources = sources_of(plan, args.source)
+    params = dict(batch_params(list(TIMED), args.params, args.param))
+    settings = settings_from_args(args, plan, sources)
+    seeds = range(args.seeds)
     figures = {"world": args.world, "physics_hz": settings.sim.physics_hz, "control_hz": settings.sim.control_hz}
-    ffs = closed_loop_vs_physics(args.world, "ffs", sources, seeds, settings)
-    oracle = closed_loop_vs_physics(args.world, "oracle", sources, seeds, settings)
-    bayes = closed_loop_vs_physics(args.world, "bayes", sources, seeds, settings)
+    ffs, oracle, bayes = (closed_loop_vs_physics(args.world, c, sources, seeds, settings, params.get(c, ()))
+                          for c in TIMED)
     figures.update(physics_rtf=ffs["physics_rtf"], physics_rtf_empty=ffs["physics_rtf_empty"],
                    closed_loop_rtf=ffs["closed_loop_rtf"],
                    overhead_ratio=ffs["overhead_ratio"], ffs_trial_wall_s_p50=ffs["trial_wall_s_p50"],
                    ffs_decision_ms_p50=ffs["decision_ms_p50"], closed_loop_rtf_oracle=oracle["closed_loop_rtf"],
                    overhead_ratio_oracle=oracle["overhead_ratio"], bayes_decision_ms_p50=bayes["decision_ms_p50"],
                    bayes_trial_wall_s_p50=bayes["trial_wall_s_p50"])
-    figures["setup_s"] = setup_seconds(args.world, "ffs", sources, seeds, settings)
+    figures["setup_s"] = setup_seconds(args.world, "ffs", sources, seeds, settings, params.get("ffs", ()))
     figures["lidar_scan_ms"] = lidar_scan_ms(args.world, settings)
     figures["rss_points_per_s"] = rss_points_per_second(args.world)
     with tempfile.TemporaryDirectory() as folder:
         figures["trials_per_min"] = batch_throughput(args.world, "ffs", sources, max(2, args.workers), args.workers,
-                                                     settings, folder)
+                                                     settings, folder, params.get("ffs", ()))
     figures.update(env_steps_per_second(args.world, args.env_steps))
     figures["peak_rss_mb"] = peak_rss_mb()
     for key, value in figures.items():

@@ -123,10 +123,11 @@ def parse_xy(text: str, option: str = "--start") -> tuple[float, float]:
 
 
 def parse_names(text: str, option: str) -> list[str]:
-    """Parse a comma-separated list of names (``"A,B,C"``)."""
-    names = [n.strip() for n in text.split(",") if n.strip()]
-    if not names:
-        raise InputError(f"expected a comma-separated list of names, got '{text}'", key=option)
+    """Parse a comma-separated list of names (``"A,B,C"``); an empty name (``"A,"``, ``"A,,B"``)
+    is an error, not a name left out."""
+    names = [n.strip() for n in text.split(",")]
+    if not all(names):
+        raise InputError(f"expected a comma-separated list of names without empty ones, got '{text}'", key=option)
     return names
 
 

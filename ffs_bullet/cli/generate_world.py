@@ -23,9 +23,9 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     check_kind(args.kind)
     check_seed(args.seed)
-    if args.count < 0:
-        raise InputError(f"expected a count >= 0, got {args.count}", key="--count")
-    check_seed(args.seed + max(args.count - 1, 0), key="--count")
+    if args.count < 1:
+        raise InputError(f"expected a count >= 1, got {args.count}", key="--count")
+    check_seed(args.seed + args.count - 1, key="--count")
     out = output_dir(args.out)
     entries = []
     for seed in range(args.seed, args.seed + args.count):

@@ -35,7 +35,7 @@ def run(args) -> int:
     plan = load_world(args.world)
     sources = sources_of(plan, args.source)
     params = controller_params(args.controller, args.params, args.param)
-    settings = settings_from_args(args)
+    settings = settings_from_args(args, plan, sources)
     out = output_dir(args.out)
     specs = [TrialSpec(world=args.world, source=source, controller=args.controller, params=params,
                        seed=check_seed(args.seed), trial=check_seed(args.trial, "--trial")) for source in sources]

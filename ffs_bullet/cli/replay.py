@@ -3,6 +3,7 @@ index that diverged; exit status 1 if any diverged (a regression test for any CI
 
 from __future__ import annotations
 
+from ..config import check_number
 from ..experiments.replay import TOLERANCE, check
 from .common import add_json, emit_json
 
@@ -17,9 +18,10 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
+    tolerance = check_number(args.tolerance, None, "--tolerance", low=0.0)
     reports = []
     for path in args.files:
-        divergence = check(path, args.tolerance)
+        divergence = check(path, tolerance)
         if divergence is None:
             reports.append({"file": path, "equal": True})
             print(f"{path}: equal")

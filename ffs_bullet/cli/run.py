@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-import os
-import sys
-
-from ..errors import InputError
+from .. import __version__
 from ..experiments.animation import FORMATS, check_format
 from ..experiments.files import output_dir
 from ..experiments.options import add_trial_options, check_seed, controller_params, settings_from_args
-from ..experiments.outputs import run_with_outputs
+from ..experiments.outputs import result_record, run_with_outputs
 from ..experiments.trial import TrialSpec
 from ..world import load_world
 from .common import add_controller, add_json, add_out, add_source, add_world, emit_json, parse_xy, sources_of
@@ -39,23 +36,20 @@ def run(args) -> int:
     sources = sources_of(plan, args.source)
     params = controller_params(args.controller, args.params, args.param)
     start = parse_xy(args.start) if args.start else None
-    if args.gui and sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or
-                                                              os.environ.get("WAYLAND_DISPLAY")):
-        raise InputError("no display to show the GUI on (DISPLAY is not set): run without --gui", key="--gui")
     if args.animate:
         check_format(args.animate)
-    settings = settings_from_args(args)
+    settings = settings_from_args(args, plan, sources)
     out = output_dir(args.out)
     results = []
     for source in sources:
         spec = TrialSpec(world=args.world, source=source, controller=args.controller, params=params,
                          seed=check_seed(args.seed), trial=check_seed(args.trial, "--trial"), start=start)
         result = run_with_outputs(spec, settings, out, plot=args.plot, animate=args.animate)
-        results.append(result.to_dict())
+        results.append(result_record(result))
         if not args.json:
             _print(result)
     if args.json:
-        emit_json(results[0] if len(results) == 1 else {"trials": results})
+        emit_json(results[0] if len(results) == 1 else {"trials": results, "version": __version__})
     return 0
 
 

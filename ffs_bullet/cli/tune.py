@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from ..errors import InputError
+from ..experiments.batch import check_backend
 from ..experiments.files import output_dir
 from ..experiments.options import add_localization_option, check_seed, settings_from_args
 from ..experiments.tuning.scenarios import DEFAULT_SCENARIOS, load_scenarios
@@ -52,6 +53,7 @@ def run(args) -> int:
     from ..experiments.tuning.runner import Tuning, require_optuna, run_tuning
 
     require_optuna()
+    check_backend(args.backend)
     controller = args.controller
     out = output_dir(args.out)
     scenarios = load_scenarios(args.scenarios, out / "worlds")

@@ -15,10 +15,13 @@ docs/controllers.md describes what a controller receives and returns.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import importlib
 import importlib.util
 import inspect
+import sys
 from importlib.metadata import entry_points
+from pathlib import Path
 
 from ..config import did_you_mean
 from ..errors import InputError
@@ -110,6 +113,28 @@ def _checked(cls, name: str):
         raise InputError(f"'{name}' is not a controller: expected a Params dataclass of its parameters (an empty "
                          "one if it has none)", key="--controller")
     return cls
+
+
+def controller_identity(name: str, overrides: dict | None = None) -> dict:
+    """What a batch records of controller ``name``'s code and parameters: a built-in's registry
+    name and the package version; for a plugged-in one (import path or entry point) its class and
+    the sha256 of its module's source file; both with every parameter's value (defaults plus
+    ``overrides``)."""
+    from .. import __version__
+
+    cls = controller_class(name)
+    if name in CONTROLLERS and _spec_exists(name):
+        code = {"builtin": name, "version": __version__}
+    else:
+        module = sys.modules[cls.__module__]
+        try:
+            path = inspect.getsourcefile(module) or module.__file__
+            digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+        except (TypeError, OSError):  # a module without a file (built in, or made at run time)
+            digest = None
+        code = {"class": f"{cls.__module__}:{cls.__qualname__}", "sha256": digest}
+    params = build(cls.Params, overrides)
+    return {**code, "params": {f.name: getattr(params, f.name) for f in dataclasses.fields(params)}}
 
 
 def make_controller(name: str, overrides: dict | None = None, source: str | None = None):

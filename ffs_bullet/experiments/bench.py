@@ -31,10 +31,11 @@ def physics_replay(plan, start, left, right, settings: TrialSettings, walls: boo
         return time.perf_counter() - t0, scene.pose()
 
 
-def closed_loop_vs_physics(world: str, controller: str, sources, seeds, settings: TrialSettings) -> dict:
+def closed_loop_vs_physics(world: str, controller: str, sources, seeds, settings: TrialSettings,
+                           params: tuple = ()) -> dict:
     """Real-time factors of the closed loop and of physics alone over the same trials (in the
-    world and on an empty floor), the trials' median wall time (s) and the median of all their
-    decision times (ms)."""
+    world and on an empty floor; ``params`` the controller's parameter overrides), the trials'
+    median wall time (s) and the median of all their decision times (ms)."""
     plan = load_world(world)
     sim_time = loop_wall = phys_wall = empty_wall = 0.0
     walls, decisions = [], []
@@ -42,8 +43,8 @@ def closed_loop_vs_physics(world: str, controller: str, sources, seeds, settings
         for seed in seeds:
             log = TrajectoryLog()
             t0 = time.perf_counter()
-            result = run_trial(TrialSpec(world=world, source=source, controller=controller, seed=seed), settings,
-                               plan=plan, log=log)
+            result = run_trial(TrialSpec(world=world, source=source, controller=controller, params=params, seed=seed),
+                               settings, plan=plan, log=log)
             loop_wall += time.perf_counter() - t0
             walls.append(result.wall_time_s)
             decisions.append(result.info.get("decision_ms_median", float("nan")))
@@ -58,25 +59,27 @@ def closed_loop_vs_physics(world: str, controller: str, sources, seeds, settings
             "decision_ms_p50": float(np.nanmedian(decisions)) if np.isfinite(decisions).any() else float("nan")}
 
 
-def setup_seconds(world: str, controller: str, sources, seeds, settings: TrialSettings) -> float:
+def setup_seconds(world: str, controller: str, sources, seeds, settings: TrialSettings, params: tuple = ()) -> float:
     """Median wall time (s) to set a trial up as a batch worker does (world by name, controller,
     radio model, scene), in a process that has run trials of the world before."""
     times = []
     for source in sources:
         for seed in seeds:
             t0 = time.perf_counter()
-            with TrialSession(TrialSpec(world=world, source=source, controller=controller, seed=seed), settings):
+            with TrialSession(TrialSpec(world=world, source=source, controller=controller, params=params, seed=seed),
+                              settings):
                 times.append(time.perf_counter() - t0)
     return float(np.median(times))
 
 
 def batch_throughput(world: str, controller: str, sources, trials: int, workers: int, settings: TrialSettings,
-                     folder) -> float:
+                     folder, params: tuple = ()) -> float:
     """Trials per minute of a fresh batch on ``workers`` worker processes."""
     from .batch import Batch, run_batch
 
     run = run_batch(Batch(world=world, controllers=(controller,), sources=tuple(sources), trials=trials,
-                          settings=settings), folder, workers=workers, progress=False)
+                          params=((controller, params),) if params else (), settings=settings), folder,
+                    workers=workers, progress=False)
     return run.trials_per_min
 
 

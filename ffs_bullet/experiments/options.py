@@ -50,9 +50,11 @@ def controller_params(controller: str, params_file: str | None, overrides: list[
     return tuple(sorted((k, getattr(params, k)) for k in values))
 
 
-def settings_from_args(args) -> TrialSettings:
+def settings_from_args(args, plan=None, sources=()) -> TrialSettings:
     """TrialSettings from the shared options (physics and control rates, radio, survey, faults,
-    localization)."""
+    localization), checked before any work: a survey is read and validated for ``plan`` and its
+    ``sources`` (whatever the controllers, even those that read no radio), or without a plan
+    required to exist."""
     sim = SimConfig()
     changes = {}
     if getattr(args, "physics_hz", None) is not None:
@@ -60,6 +62,9 @@ def settings_from_args(args) -> TrialSettings:
     if getattr(args, "control_hz", None) is not None:
         changes["control_hz"] = args.control_hz
     if getattr(args, "gui", False):
+        from ..sim.display import require_display
+
+        require_display()
         changes["gui"] = True
     if changes:
         sim = replace(sim, **changes)
@@ -70,7 +75,7 @@ def settings_from_args(args) -> TrialSettings:
 
         settings["radio"] = RadioConfig.from_mapping(load_yaml(args.radio), source=args.radio)
     if getattr(args, "survey", None):
-        settings["survey"] = args.survey
+        settings["survey"] = check_survey_file(args.survey, plan, sources)
     if getattr(args, "faults", None) or getattr(args, "fault", None):
         from .faults import load_faults
 
@@ -78,6 +83,20 @@ def settings_from_args(args) -> TrialSettings:
     if getattr(args, "localization", None) is not None:
         settings["localization"] = LocalizationConfig(mode=check_mode(args.localization, "--localization"))
     return TrialSettings(**settings)
+
+
+def check_survey_file(path: str, plan=None, sources=()) -> str:
+    """``path`` once the survey there is valid for ``plan`` with readings of each of ``sources``
+    (without a plan: once it is a file)."""
+    from pathlib import Path
+
+    from ..radio.survey import check_survey
+
+    if plan is not None:
+        check_survey(path, plan, sources)
+    elif not Path(path).is_file():
+        raise InputError("survey file not found", source=str(path), key="--survey")
+    return path
 
 
 def check_seed(seed: int, option: str = "--seed") -> int:

@@ -31,6 +31,12 @@ def config_hash(spec: TrialSpec, settings: TrialSettings) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def result_record(result: TrialResult) -> dict:
+    """A trial's result as the ``run`` JSON and the trial's ``.json`` file give it: with the
+    package version that ran it."""
+    return {**result.to_dict(), "version": __version__}
+
+
 def trial_stem(spec: TrialSpec) -> str:
     """The file name stem of a trial's outputs; a controller named by import path
     (``pkg.mod:Class``) appears as ``pkg.mod-Class``."""
@@ -57,7 +63,7 @@ def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Pa
     result.trajectory_file = str(path.resolve())
     summary = out_dir / f"{path.stem}.json"
     summary.parent.mkdir(parents=True, exist_ok=True)
-    summary.write_text(json.dumps(result.to_dict(), indent=2, default=str) + "\n")
+    summary.write_text(json.dumps(result_record(result), indent=2, default=str) + "\n")
     if plot:
         from .layers import drawer_for
 

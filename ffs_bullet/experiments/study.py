@@ -16,6 +16,7 @@ import json
 import math
 from pathlib import Path
 
+from .. import __version__
 from ..world import load_world
 from .batch import Batch, BatchRun, finite
 from .files import atomic_write, csv_text
@@ -44,7 +45,7 @@ def report(batch: Batch, run: BatchRun, folder: str | Path) -> dict:
     return finite({
         "controllers": summarize(run.rows, list(batch.controllers), list(batch.sources)),
         "world": batch.world, "sources": list(batch.sources), "trials_per_source": batch.trials, "seed": batch.seed,
-        **run_facts(run, batch.controllers, folder),
+        "version": __version__, **run_facts(run, batch.controllers, folder),
     })
 
 

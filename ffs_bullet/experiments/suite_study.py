@@ -17,6 +17,7 @@ import io
 import json
 from pathlib import Path
 
+from .. import __version__
 from .batch import BatchRun, SuiteBatch, finite
 from .files import atomic_write, csv_text
 from .metrics import REFERENCE, ratios, summarize
@@ -35,7 +36,7 @@ def suite_report(batch: SuiteBatch, run: BatchRun, folder: str | Path) -> dict:
     return finite({
         "controllers": summarize(run.rows, controllers),
         "world": batch.suite.name, "sources": [f"{w.name}/{s}" for w in batch.suite.worlds for s in w.sources],
-        "trials_per_source": batch.trials, "seed": batch.seed,
+        "trials_per_source": batch.trials, "seed": batch.seed, "version": __version__,
         **run_facts(run, controllers, folder),
         "suite": {"name": batch.suite.name, "file": batch.suite.path, "worlds": len(batch.suite.worlds)},
         "kinds": {k: {"worlds": [w.name for w in ws],

@@ -55,6 +55,7 @@ from ..errors import InputError
 from ..localization import LocalizationConfig, make_estimator
 from ..motion.driver import OBSTACLE_SCAN_RANGE_M, MotionConfig, StepDriver
 from ..motion.kinematics import limit_command, wheel_speeds, wrap_angle
+from ..observation import Decision
 from ..sim.lidar import Lidar, LidarConfig
 from ..sim.scene import Scene, SimConfig
 from ..world import SUCCESS_RADIUS_M, FloorPlan, load_world, sample_starts
@@ -225,6 +226,7 @@ class TrialSession:
         self.source = self.plan.source(spec.source)
         self.streams = trial_streams(spec.seed, spec.trial)
         self.start = choose_start(self.plan, self.source, spec, self.streams["start"])
+        self.controller_from_spec = controller is None
         self.controller = controller or make_controller(spec.controller, dict(spec.params))
         radio = _make_radio(self.plan, self.source, settings) if self.controller.uses_radio else None
         self.task = TaskInfo(step_length=settings.step_length, success_radius=SUCCESS_RADIUS_M,
@@ -268,6 +270,11 @@ class TrialSession:
         """Start the step ``decision`` asks for (the observation it answers is the latest)."""
         if self.reason is not None:
             raise RuntimeError("the trial has ended")
+        if not isinstance(decision, Decision):
+            name = self.spec.controller if self.controller_from_spec else self.controller.name
+            got = "None" if decision is None else f"a {type(decision).__name__}"
+            raise InputError(f"controller '{name}': decide() returned {got}: expected an "
+                             "ffs_bullet.observation.Decision")
         self.reason = self.loop.act(decision, decide_seconds)
 
     def final_observation(self):

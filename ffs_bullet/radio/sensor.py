@@ -22,10 +22,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..observation import Calibration
-from ..errors import InputError
 from .config import RadioConfig
 from .model import RadioModel, measure, model_for, quantised
-from .survey import SurveyCells, fit_calibration, load_survey, wall_counter
+from .survey import SurveyCells, check_survey, fit_calibration, wall_counter
 
 NEAREST_CANDIDATES = 4
 
@@ -90,8 +89,4 @@ def make_radio_sensor(plan, source, cfg: RadioConfig | None = None, survey=None)
     cfg = cfg or RadioConfig()
     if survey is None:
         return ModelSensor(model_for(plan, source, cfg), cfg)
-    cells = load_survey(survey, plan)
-    if source.name not in cells:
-        raise InputError(f"no readings for source '{source.name}'; the survey has {', '.join(cells) or 'none'}",
-                         source=str(survey), key="source")
-    return SurveySensor(cells[source.name], plan, source, cfg)
+    return SurveySensor(check_survey(survey, plan, [source.name])[source.name], plan, source, cfg)

@@ -90,6 +90,16 @@ def load_survey(path: str | Path, plan) -> dict[str, SurveyCells]:
     return _read(str(path.resolve()), st.st_size, st.st_mtime_ns, plan)
 
 
+def check_survey(path: str | Path, plan, sources) -> dict[str, SurveyCells]:
+    """:func:`load_survey` that also requires readings of each source named in ``sources``."""
+    cells = load_survey(path, plan)
+    for name in sources:
+        if name not in cells:
+            raise InputError(f"no readings for source '{name}'; the survey has {', '.join(cells) or 'none'}",
+                             source=str(path), key="source")
+    return cells
+
+
 @functools.lru_cache(maxsize=SURVEYS_KEPT)
 def _read(path: str, size: int, mtime_ns: int, plan) -> dict[str, SurveyCells]:
     return _group(*_parse(Path(path), plan))

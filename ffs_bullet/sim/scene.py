@@ -10,6 +10,7 @@ import numpy as np
 from ..errors import InputError
 from ..world import FloorPlan
 from .bullet import BulletClient, c_output_silenced, pybullet
+from .display import require_display
 from .robot import RobotSpec
 from .walls import wall_mesh
 
@@ -81,6 +82,8 @@ class Scene:
         self.plan = plan
         self.config = config
         self.robot = robot or RobotSpec.from_urdf()
+        if config.gui:
+            require_display("gui")
         with c_output_silenced(1):  # PyBullet prints argv[0]= on connect
             self.client = BulletClient(connection_mode=pybullet.GUI if config.gui else pybullet.DIRECT)
         c = self.client

@@ -42,7 +42,8 @@ def test_same_arguments_same_files(capsys, tmp_path):
 
 @pytest.mark.parametrize("extra,needle", [
     (["--kind", "ofice"], "--kind: unknown kind 'ofice' (did you mean 'office'?)"),
-    (["--kind", "hall", "--count", "-1"], "--count: expected a count >= 0, got -1"),
+    (["--kind", "hall", "--count", "-1"], "--count: expected a count >= 1, got -1"),
+    (["--kind", "hall", "--count", "0"], "--count: expected a count >= 1, got 0"),
     (["--kind", "hall", "--seed", "-4"], "--seed: expected an integer seed"),
 ])
 def test_bad_arguments_one_line_exit_2(capsys, tmp_path, extra, needle):

@@ -28,11 +28,11 @@ cluster, else a local Ray instance with ``workers`` CPUs is started).
 """
 
 from .plan import Batch, BatchRun
-from .run import BACKENDS, run_batch
+from .run import BACKENDS, check_backend, run_batch
 from .schedule import MAX_ATTEMPTS, schedule
 from .store import TrialStore, claim, finite
 from .suite import SuiteBatch
 from .tasks import guarded, run_one
 
-__all__ = ["BACKENDS", "MAX_ATTEMPTS", "Batch", "BatchRun", "SuiteBatch", "TrialStore", "claim", "finite", "guarded",
-           "run_batch", "run_one", "schedule"]
+__all__ = ["BACKENDS", "MAX_ATTEMPTS", "Batch", "BatchRun", "SuiteBatch", "TrialStore", "check_backend", "claim",
+           "finite", "guarded", "run_batch", "run_one", "schedule"]

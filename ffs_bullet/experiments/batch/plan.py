@@ -5,7 +5,8 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 
-from ...controllers import controller_class
+from ... import __version__
+from ...controllers import controller_class, controller_identity
 from ...errors import InputError
 from ..metrics import throughput
 from ..outputs import describe
@@ -38,6 +39,10 @@ class Batch:
             raise InputError(f"expected a positive number of trials, got {self.trials}", key="--trials")
         if not 0 <= self.seed < 2**63:
             raise InputError(f"expected a non-negative integer, got {self.seed}", key="--seed")
+        if self.settings.survey:
+            from ...radio.survey import check_survey
+
+            check_survey(self.settings.survey, load_world(self.world), self.sources)
 
     def plan(self) -> list[TrialSpec]:
         """Every trial, source by source, trial by trial, controller by controller."""
@@ -48,9 +53,11 @@ class Batch:
 
     def identity(self) -> dict:
         """Plain data of everything that determines each trial's result (what ``batch.json``
-        holds): the world by its content, not by the name or path it was given as, and not the
-        number of trials, so that a rerun with more trials extends the batch."""
-        data = json.loads(json.dumps(describe(self), default=str))
+        holds): the world by its content, not by the name or path it was given as; the code
+        (:func:`code_identity`); not the number of trials, so that a rerun with more trials
+        extends the batch."""
+        data = json.loads(json.dumps({**describe(self), "code": code_identity(self.controllers, self.params)},
+                                     default=str))
         data.pop("trials")
         data["world"] = load_world(self.world).fingerprint
         return data
@@ -58,6 +65,15 @@ class Batch:
     def note(self) -> dict:
         """What ``batch.json`` notes for people beside the identity: the world as last given."""
         return {"world": self.world}
+
+
+def code_identity(controllers, params) -> dict:
+    """The code a batch's results come from: the package version, and each controller's
+    identity and parameters (:func:`~ffs_bullet.controllers.controller_identity`; a plugged-in
+    controller by the digest of its module's source) with the batch's ``params`` overrides."""
+    overrides = dict(params)
+    return {"version": __version__,
+            "controllers": {c: controller_identity(c, dict(overrides.get(c, ()))) for c in controllers}}
 
 
 def slot(row: dict) -> tuple:

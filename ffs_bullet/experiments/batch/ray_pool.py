@@ -9,16 +9,22 @@ from ..trial import TrialSettings, TrialSpec
 from .tasks import guarded
 
 
+def require_ray():
+    """The ``ray`` module, or a one-line :class:`InputError` naming ``--backend`` if it is not installed
+    (checked with the arguments, before any file is written)."""
+    try:
+        import ray
+    except ImportError:
+        raise InputError("the ray backend needs Ray: pip install 'ffs-bullet[ray]'", key="--backend") from None
+    return ray
+
+
 class RayPool:
     """The same trials as Ray tasks, at most ``workers`` in flight; a task whose worker dies is
     reported as that trial's error (Ray's own retries are off, so the batch's rule applies)."""
 
     def __init__(self, workers: int, settings: TrialSettings, runner):
-        try:
-            import ray
-        except ImportError:
-            raise InputError("the ray backend needs Ray: pip install 'ffs-bullet[ray]'", key="--backend") from None
-        self.ray = ray
+        ray = self.ray = require_ray()
         self.owner = not ray.is_initialized()
         if self.owner:
             options = {} if os.environ.get("RAY_ADDRESS") else {"num_cpus": workers}

@@ -11,7 +11,7 @@ from ...world import load_world
 from .local import LocalPool
 from .lock import folder_lock
 from .plan import Batch, BatchRun, slot
-from .ray_pool import RayPool
+from .ray_pool import RayPool, require_ray
 from .schedule import schedule
 from .store import TrialStore, claim
 from .tasks import run_one
@@ -19,23 +19,44 @@ from .tasks import run_one
 BACKENDS = {"local": LocalPool, "ray": RayPool}
 
 
-def run_batch(batch: Batch, out: str | Path, *, workers: int = 1, backend: str = "local", progress: bool = True,
-              runner=run_one) -> BatchRun:
-    """Run the trials of ``batch`` not yet in ``out/trials.jsonl`` on ``workers`` workers.
-    ``runner(spec, settings) -> dict`` runs one trial in a worker (it must be importable there)."""
+def check_backend(backend: str) -> str:
+    """``backend`` once it is a known one whose requirements are installed (one-line InputError)."""
     if backend not in BACKENDS:
         raise InputError(f"expected one of {', '.join(BACKENDS)}, got '{backend}'", key="--backend")
+    if backend == "ray":
+        require_ray()
+    return backend
+
+
+#: The files that make a folder a batch's: what ``fresh`` removes (its figures are rewritten).
+BATCH_FILES = ("batch.json", "trials.jsonl")
+
+
+def run_batch(batch: Batch, out: str | Path, *, workers: int = 1, backend: str = "local", progress: bool = True,
+              runner=run_one, fresh: bool = False, retry_failed: bool = False) -> BatchRun:
+    """Run the trials of ``batch`` not yet in ``out/trials.jsonl`` on ``workers`` workers.
+    ``runner(spec, settings) -> dict`` runs one trial in a worker (it must be importable there).
+    ``fresh`` first removes the folder's batch (:data:`BATCH_FILES`, nothing else), so that a
+    folder of another batch or other code is started again; ``retry_failed`` runs the plan's
+    trials recorded as errors again, their new rows replacing the old."""
+    check_backend(backend)
     if workers < 1:
         raise InputError(f"expected at least 1 worker, got {workers}", key="--workers")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     plan = batch.plan()
     with folder_lock(out):
+        if fresh:
+            for name in BATCH_FILES:
+                (out / name).unlink(missing_ok=True)
         claim(batch, out / "batch.json")
         store = TrialStore(out / "trials.jsonl")
-        done = {slot(row): row for row in reversed(store.rows.values())}  # the first row of a slot wins
         names = {world: load_world(world).name for world in {spec.world for spec in plan}}
         slots = {spec.key: (names[spec.world], spec.source, spec.controller, spec.trial) for spec in plan}
+        if retry_failed:
+            mine = set(slots.values())
+            store.discard([k for k, row in store.rows.items() if row.get("status") == "error" and slot(row) in mine])
+        done = {slot(row): row for row in reversed(store.rows.values())}  # the first row of a slot wins
         todo = [spec for spec in plan if slots[spec.key] not in done]
         start = time.perf_counter()
         bar = _progress(len(plan), len(plan) - len(todo), progress and bool(todo))

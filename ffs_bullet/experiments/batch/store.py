@@ -8,6 +8,7 @@ import math
 import os
 from pathlib import Path
 
+from ... import __version__
 from ...errors import InputError
 from ..files import atomic_write
 from .plan import Batch
@@ -59,14 +60,29 @@ class TrialStore:
         os.fsync(self._fh.fileno())
         return self.rows.setdefault(row["key"], json.loads(line))
 
+    def discard(self, keys) -> None:
+        """Remove the rows of ``keys`` (the file rewritten atomically), so that they run again."""
+        keys = set(keys) & set(self.rows)
+        if not keys:
+            return
+        self._fh.close()
+        self.rows = {k: row for k, row in self.rows.items() if k not in keys}
+        atomic_write(self.path, "".join(json.dumps(row, sort_keys=True) + "\n" for row in self.rows.values()))
+        self._fh = open(self.path, "ab", buffering=0)
+
     def close(self) -> None:
         self._fh.close()
 
 
+#: How a refused folder can be used anyway.
+PROCEED = "rerun with --fresh to start again in this folder, or choose another --out"
+
+
 def claim(batch: Batch, path: Path) -> None:
     """Write ``batch.json`` for a new folder, or check that the folder's batch is this one (the
-    same :meth:`Batch.identity`; the number of trials may differ). The file also notes, for
-    people, the world as last given and the largest number of trials run."""
+    same :meth:`Batch.identity`, code included; the number of trials may differ). The file also
+    notes the package version and, for people, the world as last given and the largest number of
+    trials run. A folder written by code that recorded no identity of its own is refused."""
     mine = batch.identity()
     trials = batch.trials
     if path.exists():
@@ -75,19 +91,50 @@ def claim(batch: Batch, path: Path) -> None:
             theirs = data["batch"]
             trials = max(trials, int(data.get("trials", 0)))
         except (OSError, ValueError, KeyError, TypeError):
-            raise InputError("not a batch description; remove the folder or choose another --out",
-                             source=str(path)) from None
+            raise InputError(f"not a batch description; {PROCEED}", source=str(path)) from None
+        if not isinstance(theirs, dict) or "code" not in theirs:
+            raise InputError("this folder holds a batch of an older ffs-bullet, which recorded neither its version "
+                             f"nor its controllers' code, so its trials cannot be resumed; {PROCEED}",
+                             source=str(path))
         if theirs != mine:
-            diffs = [_difference(k, theirs.get(k), mine.get(k)) for k in sorted(set(theirs) | set(mine))
-                     if theirs.get(k) != mine.get(k)]
-            raise InputError(f"this folder holds a batch with other arguments ({'; '.join(diffs)[:300]}); rerun "
-                             "with the same arguments to resume it (more --trials extend it), or choose another "
-                             "--out", source=str(path))
-    atomic_write(path, json.dumps({"batch": mine, **batch.note(), "trials": trials}, indent=2,
-                                  sort_keys=True) + "\n")
+            raise InputError(_refusal(theirs, mine), source=str(path))
+    atomic_write(path, json.dumps({"batch": mine, "version": __version__, **batch.note(), "trials": trials},
+                                  indent=2, sort_keys=True) + "\n")
+
+
+def _refusal(theirs: dict, mine: dict) -> str:
+    """Why a folder's batch is not this one: the arguments that differ, else the code."""
+    keys = [k for k in sorted(set(theirs) | set(mine)) if k != "code" and theirs.get(k) != mine.get(k)]
+    if keys:
+        diffs = "; ".join(_difference(k, theirs.get(k), mine.get(k)) for k in keys)
+        return (f"this folder holds a batch with other arguments ({diffs[:300]}); rerun with the same arguments to "
+                "resume it (more --trials extend it), or with --fresh to start again in this folder, or choose "
+                "another --out")
+    diffs = "; ".join(_code_differences(theirs["code"], mine["code"]))
+    return f"this folder holds a batch of other code ({diffs[:300]}), whose trials would not compare; {PROCEED}"
 
 
 def _difference(key: str, theirs, mine) -> str:
     if key == "world":
         return f"world: another floor plan (content {theirs} there, {mine} now)"
     return f"{key} {json.dumps(theirs)} there, {json.dumps(mine)} now"
+
+
+def _code_differences(theirs: dict, mine: dict) -> list[str]:
+    """What changed in the code of a batch: the package version, a controller's source, its
+    parameters (a controller of one batch only is an argument that differs, not code)."""
+    out = []
+    if theirs.get("version") != mine["version"]:
+        out.append(f"package version {theirs.get('version')} there, {mine['version']} now")
+    for name, now in mine["controllers"].items():
+        then = theirs.get("controllers", {}).get(name, {})
+        if then.get("sha256") != now.get("sha256"):
+            out.append(f"controller {name}: its source changed (digest {str(then.get('sha256'))[:12]} there, "
+                       f"{str(now.get('sha256'))[:12]} now)")
+        elif then.get("params") != now.get("params"):
+            changed = sorted(k for k in set(then.get("params", {})) | set(now["params"])
+                             if then.get("params", {}).get(k) != now["params"].get(k))
+            out.append(f"controller {name}: its parameters changed ({', '.join(changed)})")
+        elif then != now:
+            out.append(f"controller {name}: {json.dumps(then)} there, {json.dumps(now)} now")
+    return out or [f"code {json.dumps(theirs)} there, {json.dumps(mine)} now"]

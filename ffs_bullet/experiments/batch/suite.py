@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from ...worldgen.suite import Suite
 from ..outputs import describe
 from ..trial import TrialSettings, TrialSpec
-from .plan import Batch
+from .plan import Batch, code_identity
 
 
 @dataclass(frozen=True)
@@ -43,8 +43,10 @@ class SuiteBatch:
 
     def identity(self) -> dict:
         """Plain data of everything that determines the results (what ``batch.json`` holds); the
-        suite file's own path is left out, its worlds' names, files, sources and digests are in."""
-        data = json.loads(json.dumps(describe(self), default=str))
+        suite file's own path is left out, its worlds' names, files, sources and digests are in,
+        and the code as in :meth:`Batch.identity`."""
+        data = json.loads(json.dumps({**describe(self), "code": code_identity(self.controllers, self.params)},
+                                     default=str))
         data.pop("trials")
         data["suite"].pop("path", None)
         data["suite"].pop("description", None)

@@ -38,7 +38,7 @@ import numpy as np
 from ...errors import InputError
 from ...controllers.params import spec
 from ...controllers import controller_class
-from ..batch import BACKENDS, TrialStore, run_one, schedule
+from ..batch import BACKENDS, TrialStore, check_backend, run_one, schedule
 from ..files import atomic_write
 from ..outputs import describe
 from ..trial import TrialSettings
@@ -156,8 +156,7 @@ class Evaluator:
     """Runs sets of trials on one worker pool (started on first use) into ``evals/NAME.jsonl``."""
 
     def __init__(self, folder: Path, settings: TrialSettings, workers: int, backend: str):
-        if backend not in BACKENDS:
-            raise InputError(f"expected one of {', '.join(BACKENDS)}, got '{backend}'", key="--backend")
+        check_backend(backend)
         if workers < 1:
             raise InputError(f"expected at least 1 worker, got {workers}", key="--workers")
         self.folder, self.settings, self.workers, self.backend = folder, settings, workers, backend
