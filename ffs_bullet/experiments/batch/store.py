@@ -111,7 +111,7 @@ def _refusal(theirs: dict, mine: dict) -> str:
                 "resume it (more --trials extend it), or with --fresh to start again in this folder, or choose "
                 "another --out")
     diffs = "; ".join(_code_differences(theirs["code"], mine["code"]))
-    return f"this folder holds a batch of other code ({diffs[:300]}), whose trials would not compare; {PROCEED}"
+    return f"this folder holds a batch run by other code ({diffs[:300]}): its trials cannot be resumed; {PROCEED}"
 
 
 def _difference(key: str, theirs, mine) -> str:
