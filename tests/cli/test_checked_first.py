@@ -137,3 +137,10 @@ def test_a_decide_that_returns_none_is_a_message_naming_the_controller(capsys, t
     err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
     assert code == 2 and err == ["ffs-bullet: error: controller 'silent_user:Silent': decide() returned None: "
                                  "expected an ffs_bullet.observation.Decision"]
+
+
+def test_tune_with_the_ray_backend_without_ray_is_refused_before_the_folder_is_made(capsys, tmp_path, monkeypatch):
+    pytest.importorskip("optuna")
+    monkeypatch.setitem(sys.modules, "ray", None)
+    line = refused(capsys, tmp_path, "tune", "--controller", "gacrw", "--backend", "ray")
+    assert "--backend: the ray backend needs Ray" in line

@@ -180,3 +180,26 @@ def test_a_trial_that_raised_is_an_error_printed_on_stderr_and_the_batch_exits_1
     assert [line for line in err if expected in line] == err[:2] and len(err) == 3
     assert err[0].startswith("ffs-bullet: error: trial 0 of giveup_user:GiveUp on corridor, source A: InputError: ")
     assert "--retry-failed" in err[2]
+
+
+def test_a_suite_batch_records_the_same_code_and_refuses_a_changed_controller(plugin, tmp_path):
+    from ffs_bullet.experiments.batch import SuiteBatch
+    from ffs_bullet.worldgen.suite import SUITES_DIR, load_suite
+
+    (tmp_path / "small.yaml").write_text(f"name: small\nworlds:\n  - {{world: {SUITES_DIR.parent / 'corridor.yaml'}, "
+                                         "sources: [A]}\n")
+    suite = load_suite(tmp_path / "small.yaml", tmp_path / "worlds")
+    batch = SuiteBatch(suite=suite, controllers=("giveup_user:GiveUp",), trials=1)
+    claim(batch, tmp_path / "batch.json")
+    assert batch.identity()["code"] == {"version": __version__, "controllers": {
+        "giveup_user:GiveUp": {"class": "giveup_user:GiveUp", "sha256": sha(plugin), "params": {}}}}
+    plugin.write_text(GIVE_UP.replace("HEADING = 0.0", "HEADING = 0.1"))
+    with pytest.raises(InputError, match="controller giveup_user:GiveUp: its source changed"):
+        claim(batch, tmp_path / "batch.json")
+
+
+def test_run_json_and_its_json_file_carry_the_version(tmp_path, capsys):
+    assert main(["run", "--world", "corridor", "--controller", "oracle", "--out", str(tmp_path), "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out.splitlines()[-1])
+    written = json.loads(Path(printed["trajectory_file"]).with_suffix(".json").read_text())
+    assert printed["version"] == written["version"] == __version__
