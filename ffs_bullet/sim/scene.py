@@ -83,7 +83,7 @@ class Scene:
         self.config = config
         self.robot = robot or RobotSpec.from_urdf()
         if config.gui:
-            require_display("gui")
+            require_display("gui=True")
         with c_output_silenced(1):  # PyBullet prints argv[0]= on connect
             self.client = BulletClient(connection_mode=pybullet.GUI if config.gui else pybullet.DIRECT)
         c = self.client

@@ -11,14 +11,18 @@ not depend on the number of workers, the backend or the order in which trials fi
 Guarantees of :func:`run_batch` in a folder ``DIR``:
 
 - ``DIR/batch.json`` holds the arguments that determine the results (:meth:`Batch.identity`:
-  the world by its content, not by the name or path given; not the number of trials); a rerun
-  in ``DIR`` with other arguments is refused (an :class:`InputError` naming what differs).
+  the world by its content, not by the name or path given; not the number of trials) and the
+  code (the package version, each controller's identity: a plugged-in one by its source's
+  digest); a rerun in ``DIR`` with other arguments or other code, or in a folder of older code
+  that recorded none, is refused (an :class:`InputError` naming what differs). ``fresh`` starts
+  the batch again in ``DIR`` (only ``batch.json`` and ``trials.jsonl`` are removed).
 - ``DIR/trials.jsonl`` gets one JSON line per finished trial, appended by the parent process
   only and flushed to disk (fsync) at once. A rerun skips the trials already there (matched by
   source, controller and trial) and runs only the rest, so a larger ``trials`` extends the
   batch; a torn last line (the parent killed mid-write) is cut off first.
 - A trial that raises, or whose worker process dies, is retried once; if the retry fails too
-  it is recorded as an error row (``status: error``) with both messages, and the batch goes on.
+  it is recorded as an error row (``status: error``) with both messages, and the batch goes on;
+  ``retry_failed`` runs the error rows of the plan again, their new rows replacing them.
 - A lock (``DIR/.lock``) keeps two batches from writing one folder at the same time.
 
 Backends: ``local`` runs worker processes of our own, one trial at a time each over a pipe, so
