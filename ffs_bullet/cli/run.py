@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 from .. import __version__
-from ..experiments.animation import FORMATS, check_format
+from ..figures.animation import FORMATS, check_format
 from ..experiments.files import output_dir
 from ..experiments.options import add_trial_options, check_seed, controller_params, settings_from_args
 from ..experiments.outputs import result_record, run_with_outputs
 from ..experiments.trial import TrialSpec
 from ..world import load_world
-from .common import add_controller, add_json, add_out, add_source, add_world, emit_json, parse_xy, sources_of
+from .common import PARAMS_EPILOG, add_controller, add_json, add_out, add_source, add_world, emit_json, parse_xy, \
+    sources_of
 
-HELP = "run one search trial headless (default: steinman6, its first source, the best controller)"
+HELP = ("run one search trial headless (default: steinman6, its first source, and ffs, the paper's algorithm; "
+        "bayes is the strongest searcher shipped)")
+EPILOG = PARAMS_EPILOG
 
 
 def add_arguments(p) -> None:
@@ -45,7 +48,7 @@ def run(args) -> int:
         spec = TrialSpec(world=args.world, source=source, controller=args.controller, params=params,
                          seed=check_seed(args.seed), trial=check_seed(args.trial, "--trial"), start=start)
         result = run_with_outputs(spec, settings, out, plot=args.plot, animate=args.animate)
-        results.append(result_record(result))
+        results.append({**result_record(result), **_files(result)})
         if not args.json:
             _print(result)
     if args.json:
@@ -58,8 +61,14 @@ def _print(result) -> None:
           f"{result.path_length_m:.2f} m (initial distance {result.initial_distance_m:.2f} m, cost indicator "
           f"{result.cost_indicator:.2f}), {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.2f} s, "
           f"{result.collisions} collisions")
-    print(f"trajectory: {result.trajectory_file}")
-    if "plot_file" in result.info:
-        print(f"plot: {result.info['plot_file']}")
-    if "animation_file" in result.info:
-        print(f"animation: {result.info['animation_file']}")
+    for key, path in _files(result).items():
+        print(f"{key.removesuffix('_file')}: {path}")
+
+
+def _files(result) -> dict[str, str]:
+    """Every file the trial wrote: trajectory, summary, and the plot and animation when asked for."""
+    files = {"trajectory_file": result.trajectory_file}
+    for key in ("summary_file", "plot_file", "animation_file"):
+        if key in result.info:
+            files[key] = result.info[key]
+    return files
