@@ -31,6 +31,12 @@ def config_hash(spec: TrialSpec, settings: TrialSettings) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def result_record(result: TrialResult) -> dict:
+    """A trial's result as the ``run`` JSON and the trial's ``.json`` file give it: with the
+    package version that ran it."""
+    return {**result.to_dict(), "version": __version__}
+
+
 def trial_stem(spec: TrialSpec, world: str) -> str:
     """The file name stem of a trial's outputs in the world named ``world`` (its checked
     ``name``, whatever file it came from); a controller named by import path (``pkg.mod:Class``)
@@ -59,7 +65,7 @@ def run_with_outputs(spec: TrialSpec, settings: TrialSettings, out_dir: str | Pa
     summary = out_dir / f"{path.stem}.json"
     summary.parent.mkdir(parents=True, exist_ok=True)
     result.info["summary_file"] = str(summary.resolve())
-    summary.write_text(json.dumps(result.to_dict(), indent=2, default=str) + "\n")
+    summary.write_text(json.dumps(result_record(result), indent=2, default=str) + "\n")
     if plot:
         from ..figures.layers import drawer_for
 

@@ -17,6 +17,7 @@ import json
 import math
 from pathlib import Path
 
+from .. import __version__
 from ..world import load_world
 from .batch import Batch, BatchRun, finite
 from .files import atomic_write, csv_text
@@ -47,8 +48,7 @@ def report(batch: Batch, run: BatchRun, folder: str | Path, ratio_penalty: float
         "controllers": summarize(run.rows, list(batch.controllers), list(batch.sources), ratio_penalty),
         "ratio_penalty": ratio_penalty,
         "world": load_world(batch.world).name, "sources": list(batch.sources), "trials_per_source": batch.trials,
-        "seed": batch.seed,
-        **run_facts(run, batch.controllers, folder),
+        "seed": batch.seed, "version": __version__, **run_facts(run, batch.controllers, folder),
     })
 
 
