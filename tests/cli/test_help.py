@@ -58,3 +58,14 @@ def test_version_imports_no_scientific_or_plotting_module():
     from ffs_bullet import __version__
 
     assert done.stdout.strip() == f"0 ffs-bullet {__version__} []", done.stderr
+
+
+def test_a_reader_that_stops_early_gets_no_traceback():
+    code = "import sys; from ffs_bullet.cli import main; sys.exit(main(sys.argv[1:]))"
+    with subprocess.Popen([sys.executable, "-c", code, "controllers"], stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE) as proc:
+        proc.stdout.close()  # the reader goes away before the command writes
+        err = proc.stderr.read().decode()
+        proc.wait(timeout=60)
+    assert "Traceback" not in err and "BrokenPipeError" not in err, err
+    assert proc.returncode == 1
