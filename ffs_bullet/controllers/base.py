@@ -29,7 +29,8 @@ class Controller(ABC):
 
     name: ClassVar[str] = ""
     Params: ClassVar[type]
-    #: Privileged controllers (the oracle) are handed the floor plan and the source.
+    #: Privileged controllers (the oracle, the reference searchers) are handed the floor plan, the
+    #: source and the radio configuration (:meth:`bind_world`).
     privileged: ClassVar[bool] = False
     #: Controllers that need RSS readings (all searchers but the oracle).
     uses_radio: ClassVar[bool] = True
@@ -56,8 +57,10 @@ class Controller(ABC):
         with its length). The whole laser range if it reads scans at all, unless it says less."""
         return self.task.laser_range if self.reads_scan else 0.0
 
-    def bind_world(self, plan, source) -> None:
-        """Privileged controllers only: the floor plan and the true source."""
+    def bind_world(self, plan, source, radio=None) -> None:
+        """Privileged controllers only: the floor plan, the true source and ``radio``, the trial's
+        :class:`~ffs_bullet.radio.RadioConfig` when its readings come from the radio model (None
+        when they come from a survey)."""
         raise TypeError(f"controller '{self.name}' is not privileged")
 
     def diagnose(self, source_position) -> dict:

@@ -30,7 +30,7 @@ class OracleController(Controller):
     privileged = True
     uses_radio = False
 
-    def bind_world(self, plan, source) -> None:
+    def bind_world(self, plan, source, radio=None) -> None:
         self.graph = visibility_graph(plan, self.params.clearance)
         self.goal = np.array(source.position, dtype=float)
 

@@ -34,6 +34,8 @@ CONTROLLERS = {
     "ga": "ga:GradientAscentController",
     "oracle": "oracle:OracleController",
     "bayes": "bayes.controller:BayesController",
+    "bayes-map": "bayes.reference:BayesMapController",
+    "bayes-model": "bayes.reference:BayesModelController",
 }
 #: The entry-point group in which installed packages register controllers by name.
 ENTRY_POINTS = "ffs_bullet.controllers"

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..controllers import make_controller
 from ..errors import InputError
+from ..experiments.trial import model_config
 from ..motion.kinematics import wrap_angle
 
 
@@ -37,7 +38,7 @@ class ControllerPolicy:
         if session is not self._session:
             self.controller.reset(session.task, session.streams["controller"])
             if self.controller.privileged:
-                self.controller.bind_world(session.plan, session.source)
+                self.controller.bind_world(session.plan, session.source, radio=model_config(session.settings))
             self._session = session
         decision = self.controller.decide(session.observation)
         if decision.done:

@@ -232,7 +232,7 @@ class TrialSession:
                              calibration=radio.calibration if radio else None)
         self.controller.reset(self.task, self.streams["controller"])
         if self.controller.privileged:
-            self.controller.bind_world(self.plan, self.source)
+            self.controller.bind_world(self.plan, self.source, radio=model_config(settings))
         self.scene = Scene(self.plan, self.start, settings.sim)
         try:
             self.loop = _Loop(self.scene, self.plan, self.source, self.start, self.controller, radio, settings,
@@ -308,6 +308,14 @@ def _make_estimator(settings: TrialSettings, scene, start, rng, faults):
                               perturb=lambda pose: faults.pose(pose, scene.time))
     return make_estimator(settings.localization, scene, start, rng,
                           wheel_faults=faults.spec.wheel_faults(settings.motion.max_speed))
+
+
+def model_config(settings: TrialSettings):
+    """The radio configuration the trial's readings come from (its defaults when unset); None
+    when they come from a survey."""
+    from ..radio import RadioConfig
+
+    return None if settings.survey else settings.radio or RadioConfig()
 
 
 def _make_radio(plan, source, settings: TrialSettings):

@@ -256,8 +256,13 @@ class BayesController(Controller):
         if seen is None:
             return
         xy, z, count, spots = seen
-        self._var_own = self.params.sigma_fading ** 2 / spots + self.noise.sd ** 2 / count
+        self._var_own = self._own_variance(count, spots)
         self.evidence.add(xy, z, self._var_own, window, sight)
+
+    def _own_variance(self, count: int, spots: int) -> float:
+        """Variance (dB^2) of an observation's own error: the fading of its ``spots`` and the
+        receiver noise of its ``count`` readings."""
+        return self.params.sigma_fading ** 2 / spots + self.noise.sd ** 2 / count
 
     # -- moves --------------------------------------------------------------------------------
 
@@ -272,7 +277,7 @@ class BayesController(Controller):
             return self._straight(here, window, capture, "straight")
         s = entropy(belief)
         best = int(np.argmax(np.where(open_cells, capture, -1.0)))
-        info = {"entropy": s, "capture": float(capture[best]), "exponent": self._exponent(joint)}
+        info = {"entropy": s, "capture": float(capture[best]), **self._hypotheses(joint)}
         mode = "commit" if capture[best] >= p.commit_mass else "explore"
         plan = self._kept_plan(mode, here, window, passable, best)
         if plan is None:
@@ -343,7 +348,7 @@ class BayesController(Controller):
         # place, the closer the observation there comes to the local mean power
         if p.info_weight > 0:
             var_own = self._var_own * p.step_length / np.maximum(dist[candidates], p.step_length)
-            taught = p.info_weight * information(self.evidence, sub, top, window.centres[candidates], sight, var_own)
+            taught = p.info_weight * self._information(sub, top, window.centres[candidates], sight, var_own)
         else:
             taught = np.zeros(len(candidates))
         gains = capture[candidates] * s + (1.0 - capture[candidates]) * taught
@@ -386,9 +391,14 @@ class BayesController(Controller):
         return Decision(heading=heading, step_length=self.params.step_length, target=(float(xy[0]), float(xy[1])),
                         mode=mode)
 
-    def _exponent(self, joint: np.ndarray) -> float:
-        """The belief's mean path-loss exponent."""
-        return float(joint.sum(axis=1) @ np.asarray(self.model.exponents))
+    def _information(self, joint: np.ndarray, cells: np.ndarray, targets: np.ndarray, sight: Sight,
+                     var_own: np.ndarray) -> np.ndarray:
+        """Mutual information (nats) of one observation at each of ``targets`` (:func:`.planner.information`)."""
+        return information(self.evidence, joint, cells, targets, sight, var_own)
+
+    def _hypotheses(self, joint: np.ndarray) -> dict:
+        """What the belief says of the link model: its mean path-loss exponent."""
+        return {"exponent": float(joint.sum(axis=1) @ np.asarray(self.model.exponents))}
 
     # -- remedies -----------------------------------------------------------------------------
 
