@@ -9,7 +9,7 @@ with F the radio model's mean power (:mod:`ffs_bullet.radio.field`), ``floor`` t
 floor, s the model's shadowing (sd ``shadow_sd``, correlation exp(-d / L) between places d
 apart, L = ``shadow_corr``; tapered by t near the source, as the model tapers it) and u the
 observation's own error: the spread of the model's power within a cell (the diffuse fading and
-the rays' interference, ``spread_sd`` per spot) and the receiver noise (``noise_sd`` per
+the rays' interference, ``spread_sd``) and the receiver noise (``noise_sd`` per
 reading, quantisation included, through the median of the readings of a place). The joint
 density takes Vecchia's nearest-neighbour form as :mod:`.likelihood` does, each observation's
 error conditioned on that of its nearest earlier observation, now cell by cell (the taper makes
@@ -45,8 +45,15 @@ class FieldNoise:
     dof: float = 4.0
 
     def own_variance(self, count: int, spots: int) -> float:
-        """Variance (dB^2) of an observation's own error over ``spots`` spots and ``count`` readings."""
-        return self.spread_sd ** 2 / spots + MEDIAN_EFFICIENCY * self.noise_sd ** 2 / count
+        """Variance (dB^2) of an observation's own error: the spread within a cell (not averaged
+        over the step's spots, which share the source's place in its cell) and the receiver noise
+        of ``count`` readings."""
+        return self.spread_sd ** 2 + MEDIAN_EFFICIENCY * self.noise_sd ** 2 / count
+
+    def shared(self, taper: np.ndarray, other: np.ndarray) -> np.ndarray:
+        """Covariance (dB^2) of the shadowing of two places of tapers ``taper`` and ``other`` (on
+        the same cells), before their correlation."""
+        return self.shadow_sd ** 2 * taper * other
 
     @property
     def t_factor(self) -> float:
@@ -141,13 +148,13 @@ class FieldEvidence:
         shadowing tapers ``taper`` (on ``at``), given the error of the observation ``parent``
         (-1: none), and its conditional variance (dB^2)."""
         n = self.noise
-        var = n.shadow_sd ** 2 * taper ** 2 + var_own
+        var = n.shared(taper, taper) + var_own
         if parent < 0:
             return np.zeros(len(at)), var
         known = self.readings[parent]
         rho = math.exp(-math.dist(xy, known.xy) / n.shadow_corr)
-        cov = n.shadow_sd ** 2 * rho * taper * known.taper[at]
-        var_known = n.shadow_sd ** 2 * known.taper[at] ** 2 + known.var_own
+        cov = rho * n.shared(taper, known.taper[at])
+        var_known = n.shared(known.taper[at], known.taper[at]) + known.var_own
         return cov / var_known * known.error[at], var - cov * cov / var_known
 
     def _term(self, reading: FieldReading, at: np.ndarray) -> np.ndarray:
