@@ -63,6 +63,11 @@ class Controller(ABC):
         when they come from a survey)."""
         raise TypeError(f"controller '{self.name}' is not privileged")
 
+    def prepare(self, plan, source, radio=None) -> None:  # noqa: B027 - a hook, empty by default
+        """Privileged controllers only, once per world and source before a batch's trials, in the
+        batch's own process: build what every trial would otherwise build for itself (cached
+        where :meth:`bind_world` finds it, e.g. ``bayes-model``'s radio field). Nothing by default."""
+
     def diagnose(self, source_position) -> dict:
         """After a trial: what the controller can say about the true source (plain data), e.g.
         whether FFS had discarded it. The runner calls it; controllers never see the source."""

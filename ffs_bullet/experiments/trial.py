@@ -55,7 +55,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from shapely.geometry import Point
 
-from ..controllers import TaskInfo, make_controller
+from ..controllers import TaskInfo, controller_class, make_controller
 from ..controllers.oracle import OracleParams
 from ..errors import InputError
 from ..localization import LocalizationConfig, make_estimator
@@ -350,6 +350,20 @@ def _make_estimator(settings: TrialSettings, scene, start, rng, faults):
                               perturb=lambda pose: faults.pose(pose, scene.time))
     return make_estimator(settings.localization, scene, start, rng,
                           wheel_faults=faults.spec.wheel_faults(settings.motion.max_speed))
+
+
+def prepare_controllers(specs, settings: TrialSettings) -> None:
+    """Have each privileged controller of ``specs`` build, once per world, source and parameters,
+    what its trials share (:meth:`~ffs_bullet.controllers.Controller.prepare`), in this process."""
+    done = set()
+    for spec in specs:
+        key = (spec.world, spec.source, spec.controller, spec.params)
+        if key in done or not controller_class(spec.controller).privileged:
+            continue
+        done.add(key)
+        plan = load_world(spec.world)
+        make_controller(spec.controller, dict(spec.params)).prepare(plan, plan.source(spec.source),
+                                                                   model_config(settings))
 
 
 def model_config(settings: TrialSettings):

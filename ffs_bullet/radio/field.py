@@ -28,10 +28,12 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import multiprocessing
 import os
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -88,16 +90,46 @@ def radio_field(plan, places, cfg: RadioConfig, source_height: float, power_dbm:
     key = field_key(plan.walls, places, cfg, source_height, power_dbm, antenna_height, cell)
     path = cache_dir() / "radio-fields" / f"{key}.npz"
     if path.exists():
-        with np.load(path) as stored:
-            return RadioField(places, stored["mean_dbm"], float(stored["spread_db"]), str(path))
+        return _load(path, places)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with _building(path):
+        if path.exists():  # another process built it while this one waited
+            return _load(path, places)
+        return _build_and_save(plan, places, path, cfg, source_height, power_dbm, antenna_height, cell, workers,
+                               progress)
+
+
+def _load(path: Path, places: np.ndarray) -> RadioField:
+    with np.load(path) as stored:
+        return RadioField(places, stored["mean_dbm"], float(stored["spread_db"]), str(path))
+
+
+@contextmanager
+def _building(path: Path):
+    """Hold an exclusive lock beside ``path`` while it is built, so that concurrent trials of one
+    field (a batch's workers) build it once and the others wait for it."""
+    try:
+        import fcntl
+    except ImportError:  # no advisory locks on this platform: each builder builds
+        yield
+        return
+    with open(path.with_suffix(".lock"), "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        yield
+
+
+def _build_and_save(plan, places, path: Path, cfg, source_height, power_dbm, antenna_height, cell, workers,
+                    progress) -> RadioField:
+    # a batch's worker process may not start processes of its own
+    workers = 1 if multiprocessing.current_process().daemon else workers or os.cpu_count() or 1
     t0 = time.perf_counter()
     task = (plan.walls, places, cfg, float(source_height), float(power_dbm), float(antenna_height), float(cell))
-    mean, squares, samples = _build(task, workers or os.cpu_count() or 1, progress, plan.name)
+    mean, squares, samples = _build(task, workers, progress, plan.name)
     spread = float(np.sqrt(squares / samples)) if samples else 0.0
     _save(path, mean_dbm=mean, spread_db=np.float64(spread))
     if progress:
         print(f"radio field of '{plan.name}': {len(places)} places, built in {time.perf_counter() - t0:.1f} s "
-              f"with {workers or os.cpu_count() or 1} workers, cached at {path}", file=sys.stderr)
+              f"with {workers} workers, cached at {path}", file=sys.stderr)
     return RadioField(places, mean, spread, str(path))
 
 

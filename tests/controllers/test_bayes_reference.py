@@ -114,7 +114,8 @@ def test_the_field_is_the_same_whatever_the_workers_and_is_cached(room, tmp_path
         radio_field(room, places, RadioConfig(wall_loss_concrete_db=13.0), 1.0, 0.0, 0.45, 0.4, progress=False)
     with pytest.raises(AssertionError, match="built again"):
         radio_field(room, places, RadioConfig(), 1.2, 0.0, 0.45, 0.4, progress=False)
-    assert [p.name for p in (tmp_path / "2" / "ffs_bullet" / "radio-fields").iterdir()] == [again.path.split("/")[-1]]
+    assert [p.name for p in (tmp_path / "2" / "ffs_bullet" / "radio-fields").glob("*.npz")] == \
+        [again.path.split("/")[-1]]
 
 
 def test_bayes_model_finds_the_source_cell_from_readings_of_the_field(room, cache):
@@ -170,3 +171,38 @@ def test_bayes_model_uses_the_trials_configuration(room, cache):
     a = bound("bayes-model", room)
     b = bound("bayes-model", room, radio=dataclasses.replace(RadioConfig(), wall_loss_concrete_db=20.0))
     assert not np.array_equal(a.evidence.mean, b.evidence.mean)
+
+
+def test_a_batch_worker_builds_the_field_itself(room, tmp_path, monkeypatch):
+    """A batch's workers are daemonic processes, which may not start a pool of their own."""
+    import multiprocessing
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    places = np.array([[1.0, 1.0], [4.6, 1.0], [5.0, 2.6]])
+    worker = multiprocessing.get_context("fork").Process(
+        target=radio_field, args=(room, places, RadioConfig(), 1.0, 0.0, 0.45, 0.4), kwargs={"workers": 2,
+                                                                                         "progress": False},
+        daemon=True)
+    worker.start()
+    worker.join(120)
+    assert worker.exitcode == 0
+    assert len(list((tmp_path / "ffs_bullet" / "radio-fields").glob("*.npz"))) == 1
+
+
+def test_a_batch_prepares_each_privileged_controller_once_per_world_and_source(monkeypatch):
+    from ffs_bullet.controllers import Controller
+    from ffs_bullet.controllers.bayes.reference import BayesModelController
+    from ffs_bullet.experiments.trial import prepare_controllers
+
+    calls = []
+    for cls in (Controller, BayesModelController):
+        monkeypatch.setattr(cls, "prepare", lambda self, plan, source, radio=None: calls.append(
+            (self.name, plan.name, source.name, radio)))
+    specs = [TrialSpec(world="corridor", source=s, controller=c, trial=t)
+             for s in ("A", "B") for c in ("bayes-model", "bayes", "oracle") for t in range(3)]
+    prepare_controllers(specs, TrialSettings())
+    assert calls == [("bayes-model", "corridor", "A", RadioConfig()), ("oracle", "corridor", "A", RadioConfig()),
+                     ("bayes-model", "corridor", "B", RadioConfig()), ("oracle", "corridor", "B", RadioConfig())]
+    calls.clear()
+    prepare_controllers(specs[:1], TrialSettings(survey="readings.csv"))
+    assert calls == [("bayes-model", "corridor", "A", None)]

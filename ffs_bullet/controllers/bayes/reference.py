@@ -49,7 +49,7 @@ class BayesMapController(BayesController):
 
     def bind_world(self, plan, source, radio=None) -> None:
         self.map = PlanMap(plan)
-        self.window = window_around(plan.bounds, self.params.cell_size, self.params.cell_size)
+        self.window = plan_window(plan, self.params.cell_size)
 
     def decide(self, obs: Observation) -> Decision:
         if self.map is None:
@@ -73,19 +73,28 @@ class BayesModelController(BayesMapController):
     name = "bayes-model"
 
     def bind_world(self, plan, source, radio=None) -> None:
-        if radio is None:
-            raise InputError("controller 'bayes-model' needs the radio model the readings come from; this trial reads "
-                             "a survey: expected a trial without --survey", key="--survey")
         super().bind_world(plan, source)
         p, window = self.params, self.window
         cells = field_cells(window, self.map)
-        field = radio_field(plan, window.centres[cells], radio, source.height, source.power_dbm, radio.rx_height_m,
-                            p.cell_size)
+        field = self._field(plan, source, radio, window, cells)
         noise = FieldNoise(shadow_sd=radio.shadow_sigma_db, shadow_corr=radio.shadow_corr_m,
                            spread_sd=field.spread_db if radio.diffuse else 0.0,
                            noise_sd=math.sqrt(radio.noise_sigma_db ** 2 + radio.quantum_db ** 2 / 12),
                            floor_dbm=radio.floor_dbm, dof=p.dof)
         self.evidence = FieldEvidence(field.mean_dbm, window, cells, noise)
+
+    def prepare(self, plan, source, radio=None) -> None:
+        """Build (or find) the radio field of ``plan`` and ``source``."""
+        window = plan_window(plan, self.params.cell_size)
+        self._field(plan, source, radio, window, field_cells(window, PlanMap(plan)))
+
+    def _field(self, plan, source, radio, window: Window, cells: np.ndarray):
+        """The radio field on the centres of ``cells`` of ``window`` (from the cache when it is there)."""
+        if radio is None:
+            raise InputError("controller 'bayes-model' needs the radio model the readings come from; this trial reads "
+                             "a survey: expected a trial without --survey", key="--survey")
+        return radio_field(plan, window.centres[cells], radio, source.height, source.power_dbm, radio.rx_height_m,
+                           self.params.cell_size)
 
     def _own_variance(self, count: int, spots: int) -> float:
         return self.evidence.noise.own_variance(count, spots)
@@ -95,6 +104,11 @@ class BayesModelController(BayesMapController):
 
     def _hypotheses(self, joint: np.ndarray) -> dict:
         return {}
+
+
+def plan_window(plan, cell_size: float) -> Window:
+    """The window of cells of side ``cell_size`` (m) over the plan's bounds and a cell around them."""
+    return window_around(plan.bounds, cell_size, cell_size)
 
 
 def field_cells(window: Window, plan_map: PlanMap) -> np.ndarray:

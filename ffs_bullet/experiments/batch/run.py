@@ -8,6 +8,7 @@ from pathlib import Path
 
 from ...errors import InputError
 from ...world import load_world
+from ..trial import prepare_controllers
 from .local import LocalPool
 from .lock import folder_lock
 from .plan import Batch, BatchRun, slot
@@ -38,13 +39,15 @@ def run_batch(batch: Batch, out: str | Path, *, workers: int = 1, backend: str =
     ``runner(spec, settings) -> dict`` runs one trial in a worker (it must be importable there).
     ``fresh`` first removes the folder's batch (:data:`BATCH_FILES`, nothing else), so that a
     folder of another batch or other code is started again; ``retry_failed`` runs the plan's
-    trials recorded as errors again, their new rows replacing the old."""
+    trials recorded as errors again, their new rows replacing the old. Privileged controllers
+    first build what their trials share (:func:`~ffs_bullet.experiments.trial.prepare_controllers`)."""
     check_backend(backend)
     if workers < 1:
         raise InputError(f"expected at least 1 worker, got {workers}", key="--workers")
+    plan = batch.plan()
+    prepare_controllers(plan, batch.settings)  # e.g. bayes-model's radio field, once and with every core
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    plan = batch.plan()
     with folder_lock(out):
         if fresh:
             for name in BATCH_FILES:
