@@ -22,12 +22,12 @@ def cli(capsys, *argv):
     return code, out, [line for line in err.splitlines() if line.strip()]
 
 
-def test_the_list_names_every_shipped_controller_and_only_the_oracle_is_privileged(capsys):
+def test_the_list_names_every_shipped_controller_and_marks_the_references_privileged(capsys):
     code, out, _ = cli(capsys, "controllers", "--json")
     entries = json.loads(out.strip().splitlines()[-1])["controllers"]
     assert code == 0
     assert [e["name"] for e in entries][:len(CONTROLLERS)] == list(CONTROLLERS)
-    assert {e["name"] for e in entries if e["privileged"]} == {"oracle"}
+    assert {e["name"] for e in entries if e["privileged"]} == {"oracle", "bayes-map", "bayes-model"}
     by_name = {e["name"]: e for e in entries}
     assert by_name["oracle"]["summary"] == \
         "The oracle: knows the floor plan and the source, follows the geodesic shortest path."
