@@ -44,7 +44,8 @@ from ..params import param
 from .belief import Discs, log_prior, posterior
 from .grid import Window, map_layers, window_around
 from .likelihood import Evidence, LinkModel, NoiseEstimate, Sight, aggregate
-from .planner import capture_mass, distance_field, entropy, information, path_to
+from .planner import capture_mass, distance_field, entropy, fields_from, information, path_to
+from .tour import clusters, cover_tour, expected_tour, mass_cells
 
 #: How much farther (m) than needed the belief's grid grows at once (each growth scores its new
 #: cells for every observation).
@@ -90,6 +91,14 @@ class BayesParams:
     info_weight: float = param(1.0, 0.0, 5.0, help="weight of a reading's expected information against the "
                                "chance of finding the source (0: go where the most belief is per metre)")
     commit_mass: float = param(0.5, 0.05, 0.99, help="belief within the success radius that sends the robot there")
+    tour_clusters: int = param(0, 0, 16, integer=True, tunable=False,
+                               help="belief clusters the expected remaining path is planned over (0: off)")
+    cluster_radius: float = param(2.0, 0.5, 10.0, help="radius (m) of a cluster of belief")
+    tour_slack: float = param(2.0, 0.0, 20.0, help="explore only candidates whose expected remaining path is "
+                              "within this (m) of the least")
+    cover_share: float = param(0.0, 0.0, 0.99, help="share of the belief toured when it lies within cover_radius "
+                               "of its best place (0: off)")
+    cover_radius: float = param(1.5, 0.5, 5.0, help="radius (m) within which a concentrated belief is toured")
     hysteresis: float = param(1.5, 1.0, 10.0, scale="log", help="keep the last target while its score is within "
                               "this factor of the best")
     step_length: float = param(0.488, 0.2, 1.0, help="length (m) of one step")
@@ -278,7 +287,8 @@ class BayesController(Controller):
         s = entropy(belief)
         best = int(np.argmax(np.where(open_cells, capture, -1.0)))
         info = {"entropy": s, "capture": float(capture[best]), **self._hypotheses(joint)}
-        mode = "commit" if capture[best] >= p.commit_mass else "explore"
+        mode = "commit" if capture[best] >= p.commit_mass else "cover" if self._concentrated(window, best) \
+            else "explore"
         plan = self._kept_plan(mode, here, window, passable, best)
         if plan is None:
             starts, offsets = self._starts(here, window, passable)
@@ -289,10 +299,11 @@ class BayesController(Controller):
             open_cells &= np.isfinite(dist)
             if not open_cells.any():
                 return self._straight(here, window, capture, "straight")
-            if mode == "commit" and math.isfinite(dist[best]):
-                target = best
-            else:
-                mode, target = "explore", self._explore(window, joint, capture, dist, open_cells, s, best, sight)
+            target = best if mode == "commit" and math.isfinite(dist[best]) else \
+                self._cover(window, dist, open_cells) if mode == "cover" else -1
+            if target < 0:
+                mode, target = "explore", self._explore(window, joint, capture, dist, open_cells, s, best, sight,
+                                                        passable, cost)
             plan = Plan(mode, window.centres[target].copy(), window.centres[path_to(pred, target)], self.decisions)
         xy = plan.target
         self._plan = plan
@@ -300,7 +311,7 @@ class BayesController(Controller):
         left = _length(np.vstack([here, ahead]))
         self._track_progress(xy, left)
         heading = heading_along(ahead, here, self.map.visible_from, 2 * p.step_length)
-        step = min(p.step_length, left) if mode == "commit" else p.step_length
+        step = p.step_length if mode == "explore" else min(p.step_length, left)
         self._last = {"target": xy.tolist(), "mode": mode, "path": ahead, **info}
         return Decision(heading=heading, step_length=max(step, 0.05), target=(float(xy[0]), float(xy[1])), mode=mode,
                         info=info)
@@ -310,7 +321,7 @@ class BayesController(Controller):
         for ``explore`` made less than ``replan_every`` decisions ago; its target not reached
         nor given up, every cell of its path still passable and the robot within a metre of it."""
         plan = self._plan
-        if plan is None or plan.mode != mode:
+        if plan is None or plan.mode != mode or mode == "cover":
             return None
         if mode == "commit" and int(window.cell_of(plan.target[None])[0]) != best:
             return None
@@ -323,10 +334,30 @@ class BayesController(Controller):
             return None
         return plan
 
+    def _concentrated(self, window: Window, best: int) -> bool:
+        """Whether ``cover_share`` of the belief lies within ``cover_radius`` of the best place."""
+        p = self.params
+        if p.cover_share <= 0:
+            return False
+        held = window.centres[mass_cells(self.belief, p.cover_share)]
+        return bool(np.hypot(*(held - window.centres[best]).T).max() <= p.cover_radius)
+
+    def _cover(self, window: Window, dist: np.ndarray, open_cells: np.ndarray) -> int:
+        """The first stop of a tour that passes within the success radius of every open cell
+        among those holding ``cover_share`` of the belief (-1 without one)."""
+        cells = mass_cells(self.belief, self.params.cover_share)
+        cells = cells[open_cells[cells]]
+        if not len(cells):
+            return -1
+        stops = cover_tour(window.centres[cells], dist[cells], self.task.success_radius)
+        return int(cells[stops[0]])
+
     def _explore(self, window: Window, joint: np.ndarray, capture: np.ndarray, dist: np.ndarray,
-                 open_cells: np.ndarray, s: float, best: int, sight: Sight) -> int:
+                 open_cells: np.ndarray, s: float, best: int, sight: Sight, passable: np.ndarray,
+                 cost: np.ndarray) -> int:
         """The candidate place of highest expected entropy drop per metre (the last target while
-        it scores within ``hysteresis`` of the best)."""
+        it scores within ``hysteresis`` of the best); with ``tour_clusters``, among the candidates
+        whose expected remaining path is within ``tour_slack`` of the least."""
         p = self.params
         lattice = max(1, round(p.candidate_spacing / window.size))
         i = np.repeat(np.arange(window.i0, window.i0 + window.ni), window.nj)
@@ -353,12 +384,27 @@ class BayesController(Controller):
             taught = np.zeros(len(candidates))
         gains = capture[candidates] * s + (1.0 - capture[candidates]) * taught
         scores = gains / (dist[candidates] + p.step_length)
+        if p.tour_clusters > 0:
+            remaining = self._remaining(window, dist, open_cells, passable, cost, candidates)
+            scores = np.where(remaining <= remaining.min() + p.tour_slack, scores, -1.0)
         pick = int(np.argmax(scores))
         if last >= 0:
             k = int(np.searchsorted(candidates, last))
             if scores[k] * p.hysteresis >= scores[pick]:
                 pick = k
         return int(candidates[pick])
+
+    def _remaining(self, window: Window, dist: np.ndarray, open_cells: np.ndarray, passable: np.ndarray,
+                   cost: np.ndarray, candidates: np.ndarray) -> np.ndarray:
+        """Expected remaining path (m) to the source by way of each candidate: the path to it and
+        the expected tour from it over the belief's clusters (:mod:`.tour`)."""
+        p = self.params
+        cells, mass = clusters(window, self.belief, open_cells & np.isfinite(dist), p.cluster_radius,
+                               p.tour_clusters)
+        if not len(cells):
+            return np.zeros(len(candidates))
+        fields = fields_from(window, passable, cost, cells)
+        return dist[candidates] + expected_tour(fields[:, candidates].T, fields[:, cells], mass)
 
     def _last_cell(self, window: Window, open_cells: np.ndarray) -> int:
         """The cell of the last target, if it is still open (else -1)."""

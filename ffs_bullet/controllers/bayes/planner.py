@@ -32,14 +32,9 @@ _HALF_STEPS = ((0, 1), (1, 0), (1, 1), (1, -1))
 BIN_DB = 0.5  # histogram bin of the predictive density (dB)
 
 
-def distance_field(window: Window, passable: np.ndarray, cost: np.ndarray, starts: np.ndarray,
-                   start_offsets: np.ndarray, limit: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
-    """Geodesic distances (m; inf where unreachable or beyond ``limit``) from the robot to every
-    cell, and each cell's predecessor on its shortest path (-9999 at a start or where unreached).
-
-    ``passable`` (flat bool) cells are nodes; a move between two of them costs its length times
-    the mean of their ``cost`` factors. The robot reaches each of ``starts`` (flat indices)
-    after ``start_offsets`` (m)."""
+def cell_graph(window: Window, passable: np.ndarray, cost: np.ndarray) -> tuple[list, list, list]:
+    """The grid's edges (rows, cols, weights) between ``passable`` (flat bool) cells, 8-connected
+    without corner cutting; a move costs its length (m) times the mean of its cells' ``cost``."""
     ni, nj = window.shape
     grid = passable.reshape(ni, nj)
     flat = np.arange(window.count).reshape(ni, nj)
@@ -55,6 +50,18 @@ def distance_field(window: Window, passable: np.ndarray, cost: np.ndarray, start
         rows += [u, v]
         cols += [v, u]
         weights += [length, length]
+    return rows, cols, weights
+
+
+def distance_field(window: Window, passable: np.ndarray, cost: np.ndarray, starts: np.ndarray,
+                   start_offsets: np.ndarray, limit: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
+    """Geodesic distances (m; inf where unreachable or beyond ``limit``) from the robot to every
+    cell, and each cell's predecessor on its shortest path (-9999 at a start or where unreached).
+
+    ``passable`` (flat bool) cells are nodes; a move between two of them costs its length times
+    the mean of their ``cost`` factors. The robot reaches each of ``starts`` (flat indices)
+    after ``start_offsets`` (m)."""
+    rows, cols, weights = cell_graph(window, passable, cost)
     robot = window.count  # the robot itself is an extra node, joined to the start cells
     rows.append(np.full(len(starts), robot))
     cols.append(np.asarray(starts))
@@ -65,6 +72,17 @@ def distance_field(window: Window, passable: np.ndarray, cost: np.ndarray, start
     pred = pred[:-1]
     pred[pred == robot] = -9999
     return dist[:-1], pred
+
+
+def fields_from(window: Window, passable: np.ndarray, cost: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """Geodesic distances (m; inf where unreachable) from each of ``cells`` (flat) to every cell,
+    (len(cells), count), on the graph of :func:`distance_field`."""
+    if not len(cells):
+        return np.empty((0, window.count))
+    rows, cols, weights = cell_graph(window, passable, cost)
+    graph = csr_matrix((np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
+                       shape=(window.count, window.count))
+    return np.atleast_2d(dijkstra(graph, directed=True, indices=np.asarray(cells)))
 
 
 def path_to(pred: np.ndarray, target: int) -> np.ndarray:
