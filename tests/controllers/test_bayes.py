@@ -115,3 +115,26 @@ def test_seen_walls_are_left_out_when_they_leave_the_belief_no_cell(monkeypatch)
     decisions = observe(c, poses, (9.0, 6.0))
     assert not any(d.done for d in decisions) and not c.seen_walls
     assert c.restarts == 1 and c.diagnose((9.0, 6.0))["seen_walls"] is False
+
+
+@pytest.mark.parametrize("share, mode", [(0.9, "cover"), (0.0, "explore")])
+def test_a_belief_concentrated_below_the_commit_mass_is_toured(share, mode):
+    """A belief spread evenly over 5 x 4 cells of 0.4 m up the vertical leg (the leg's width by
+    1.6 m; the success radius holds 3 x 3 cells, so no place holds more than 9/20 of it, below
+    ``commit_mass``): with ``cover_share`` the robot heads for the block's nearest row, y = 5.4 m,
+    instead of exploring."""
+    c = fresh(cover_share=share)
+    poses = [(x, 1.0, 0.0) for x in np.arange(1.0, 9.01, 0.5)]
+    observe(c, poses, (9.0, 6.0))
+    w = c.window
+    x, y = w.centres.T
+    block = (np.abs(x - 9.0) < 1.0) & (np.abs(y - 6.0) < 0.8)
+    assert block.sum() == 20
+    c.belief = block / 20.0
+    here = np.array(poses[-1][:2])
+    layers, sight = c._layers(w, here)
+    joint = np.repeat(c.belief[None] / len(c.model.exponents), len(c.model.exponents), axis=0)
+    decision = c._move(here, w, layers, joint, sight)
+    assert decision.mode == mode
+    if mode == "cover":
+        assert decision.target[1] == pytest.approx(5.4) and 8.0 < decision.target[0] < 10.0
