@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ffs_bullet.controllers.bayes.grid import Window
-from ffs_bullet.controllers.bayes.planner import fields_from
+from ffs_bullet.controllers.bayes.planner import capture_mass, fields_from
 from ffs_bullet.controllers.bayes.tour import clusters, cover_tour, expected_tour, mass_cells
 
 
@@ -76,3 +76,19 @@ def test_the_cover_tour_passes_within_the_radius_of_every_point():
     assert stops[0] == 7  # the nearest cell to the robot at (2.0, 0.4): (0.8, 0.4)
     gaps = np.hypot(*(block[:, None, :] - block[stops][None, :, :]).transpose(2, 0, 1))
     assert (gaps.min(axis=1) <= 0.6096).all()
+
+
+def test_clusters_match_recomputing_the_disc_mass_after_each_cut():
+    """The disc mass updated where a disc was cut out equals it computed again from scratch
+    (a brute-force reference), discs at the window's edges included."""
+    w = Window(0.4, 3, -2, 23, 17)
+    belief = np.random.default_rng(4).random(w.count) ** 6
+    belief /= belief.sum()
+    cells, mass = clusters(w, belief, np.ones(w.count, dtype=bool), 1.3, 9, floor=0.0)
+    p, want = belief.copy(), []
+    for _ in range(9):
+        disc_mass = capture_mass(w, p, 1.3)
+        k = int(np.argmax(disc_mass))
+        want.append((k, disc_mass[k]))
+        p[np.hypot(*(w.centres - w.centres[k]).T) <= 1.3] = 0.0
+    assert cells.tolist() == [k for k, _ in want] and mass == pytest.approx([m for _, m in want])

@@ -96,10 +96,15 @@ def path_to(pred: np.ndarray, target: int) -> np.ndarray:
 def capture_mass(window: Window, p: np.ndarray, radius: float) -> np.ndarray:
     """For every cell, the belief's mass in the cells whose centres lie within ``radius`` (m) of
     its centre (flat)."""
-    reach = int(radius / window.size)
-    d = np.arange(-reach, reach + 1) * window.size
-    disc = (np.hypot(*np.meshgrid(d, d, indexing="ij")) <= radius).astype(float)
-    return convolve(p.reshape(window.shape), disc, mode="constant").ravel()
+    return convolve(p.reshape(window.shape), disc(window.size, radius), mode="constant").ravel()
+
+
+def disc(size: float, radius: float) -> np.ndarray:
+    """The cells (a square 0/1 array, odd side) whose centres lie within ``radius`` (m) of the
+    middle one's, for cells of side ``size`` (m)."""
+    reach = int(radius / size)
+    d = np.arange(-reach, reach + 1) * size
+    return (np.hypot(*np.meshgrid(d, d, indexing="ij")) <= radius).astype(float)
 
 
 def entropy(p: np.ndarray) -> float:

@@ -18,9 +18,10 @@ covering the cells within the success radius of it.
 from __future__ import annotations
 
 import numpy as np
+from scipy.ndimage import convolve
 
 from .grid import Window
-from .planner import capture_mass
+from .planner import capture_mass, disc
 
 
 def clusters(window: Window, belief: np.ndarray, eligible: np.ndarray, radius: float, k: int,
@@ -28,16 +29,26 @@ def clusters(window: Window, belief: np.ndarray, eligible: np.ndarray, radius: f
     """Up to ``k`` cluster places (flat cells among ``eligible``) and the belief's mass in the disc
     of ``radius`` (m) around each, discs taken out one after the other; a cluster holds at least
     ``floor`` of the belief."""
-    p = np.array(belief, dtype=float)
+    kernel = disc(window.size, radius)
+    r = len(kernel) // 2
+    p = np.array(belief, dtype=float).reshape(window.shape)
+    mass = capture_mass(window, p.ravel(), radius).reshape(window.shape)
     cells, masses = [], []
     for _ in range(k):
-        mass = capture_mass(window, p, radius)
-        best = int(np.argmax(np.where(eligible, mass, -1.0)))
-        if not eligible[best] or mass[best] < floor:
+        best = int(np.argmax(np.where(eligible, mass.ravel(), -1.0)))
+        if not eligible[best] or mass.flat[best] < floor:
             break
         cells.append(best)
-        masses.append(float(mass[best]))
-        p[np.hypot(*(window.centres - window.centres[best]).T) <= radius] = 0.0
+        masses.append(float(mass.flat[best]))
+        # take the disc out: its mass leaves the discs of the cells within 2 r of it
+        bi, bj = divmod(best, window.nj)
+        near = (slice(max(bi - 2 * r, 0), min(bi + 2 * r + 1, window.ni)),
+                slice(max(bj - 2 * r, 0), min(bj + 2 * r + 1, window.nj)))
+        ii, jj = np.ogrid[near]
+        inside = np.hypot((ii - bi) * window.size, (jj - bj) * window.size) <= radius
+        taken = np.where(inside, p[near], 0.0)
+        p[near] -= taken
+        mass[near] -= convolve(taken, kernel, mode="constant")
     return np.array(cells, dtype=np.int64), np.array(masses)
 
 
