@@ -10,7 +10,7 @@ from ..controllers.params import build, load_params_file, parse_overrides
 from ..errors import InputError
 from ..localization import DEFAULT_MODE, MODES, LocalizationConfig, check_mode
 from ..sim.scene import SimConfig
-from .trial import TrialSettings
+from .trial import RADIO_ENGINES, TrialSettings
 
 
 def default_controller() -> str:
@@ -31,11 +31,55 @@ def add_trial_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--survey", metavar="FILE",
                         help="drive the RSS from a survey CSV instead of the model (default: the model)")
     parser.add_argument("--radio", metavar="FILE", help="YAML file of radio-model settings (default: the model's own)")
+    add_radio_engine_options(parser)
     parser.add_argument("--faults", metavar="FILE", help="YAML file of faults to inject (default: none)")
     parser.add_argument("--fault", action="append", metavar="NAME=VALUE", help="set one fault (repeatable)")
     parser.add_argument("--physics-hz", type=int, help=f"physics rate (Hz, default {SimConfig.physics_hz})")
     parser.add_argument("--control-hz", type=int, help=f"control rate (Hz, default {SimConfig.control_hz})")
     add_localization_option(parser)
+
+
+def add_radio_engine_options(parser: argparse.ArgumentParser) -> None:
+    """``--radio-engine`` and ``--sionna``: which propagation engine gives the received power."""
+    parser.add_argument("--radio-engine", default="image", metavar="|".join(RADIO_ENGINES),
+                        help="propagation engine: the image-method model, or a map ray-traced by Sionna RT (the rt "
+                             "extra; computed once per world and source, then cached; default image)")
+    parser.add_argument("--sionna", metavar="FILE",
+                        help="YAML file of the sionna engine's settings: solver map|paths, cell_m, samples, max_depth, "
+                             "... (default: its own; docs/radio.md)")
+
+
+def radio_engine_settings(args) -> dict:
+    """The TrialSettings fields of ``--radio-engine`` and ``--sionna`` (checked, nothing traced)."""
+    engine = getattr(args, "radio_engine", None) or "image"
+    if engine not in RADIO_ENGINES:
+        raise InputError(f"unknown radio engine '{engine}'; expected one of {', '.join(RADIO_ENGINES)}",
+                         key="--radio-engine")
+    sionna_file = getattr(args, "sionna", None)
+    if sionna_file and engine != "sionna":
+        raise InputError("engine settings for the sionna engine: add --radio-engine sionna", key="--sionna")
+    if engine == "image":
+        return {}
+    from ..config import load_yaml
+    from ..radio.sionna.config import SionnaConfig
+    from ..radio.sionna.runtime import import_sionna
+
+    cfg = SionnaConfig.from_mapping(load_yaml(sionna_file), source=sionna_file) if sionna_file else SionnaConfig()
+    import_sionna()  # a missing extra or library is named now, before any work
+    return {"radio_engine": engine, "sionna": cfg}
+
+
+def prepare_radio(settings: TrialSettings, plan, sources, progress: bool = True) -> None:
+    """Compute (or load from the cache) the fields of ``sources`` in ``plan`` that ``settings``'s
+    radio engine gives, once, before trials start (a traced map takes seconds; trials then load it)."""
+    if settings.radio_engine == "image" or settings.survey:
+        return
+    from ..radio import RadioConfig
+    from ..radio.engines import radio_field
+
+    for name in sources:
+        radio_field(plan, plan.source(name), settings.radio or RadioConfig(), settings.radio_engine, settings.sionna,
+                    progress)
 
 
 def add_localization_option(parser: argparse.ArgumentParser) -> None:
@@ -56,10 +100,11 @@ def controller_params(controller: str, params_file: str | None, overrides: list[
 
 
 def settings_from_args(args, plan=None, sources=()) -> TrialSettings:
-    """TrialSettings from the shared options (physics and control rates, radio, survey, faults,
-    localization), checked before any work: a survey is read and validated for ``plan`` and its
-    ``sources`` (whatever the controllers, even those that read no radio), or without a plan
-    required to exist."""
+    """TrialSettings from the shared options (physics and control rates, radio, survey, radio engine,
+    faults, localization), checked before any work: a survey is read and validated for ``plan`` and
+    its ``sources`` (whatever the controllers, even those that read no radio), or without a plan
+    required to exist; with a plan, a traced engine's maps of the sources are made ready
+    (:func:`prepare_radio`)."""
     sim = SimConfig()
     changes = {}
     if getattr(args, "physics_hz", None) is not None:
@@ -81,13 +126,17 @@ def settings_from_args(args, plan=None, sources=()) -> TrialSettings:
         settings["radio"] = RadioConfig.from_mapping(load_yaml(args.radio), source=args.radio)
     if getattr(args, "survey", None):
         settings["survey"] = check_survey_file(args.survey, plan, sources)
+    settings.update(radio_engine_settings(args))
     if getattr(args, "faults", None) or getattr(args, "fault", None):
         from .faults import load_faults
 
         settings["faults"] = load_faults(args.faults, args.fault)
     if getattr(args, "localization", None) is not None:
         settings["localization"] = LocalizationConfig(mode=check_mode(args.localization, "--localization"))
-    return TrialSettings(**settings)
+    trial_settings = TrialSettings(**settings)
+    if plan is not None:
+        prepare_radio(trial_settings, plan, sources)
+    return trial_settings
 
 
 def check_survey_file(path: str, plan=None, sources=()) -> str:

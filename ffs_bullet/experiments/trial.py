@@ -72,6 +72,8 @@ from .recording import TrajectoryLog
 #: The trial's random streams in the order they are spawned (append only: a new one leaves the
 #: others as they were).
 STREAMS = ("start", "laser", "controller", "faults", "radio", "localization")
+#: The radio engines (:mod:`ffs_bullet.radio.engines`, named here so that settings are checked without importing it).
+RADIO_ENGINES = ("image", "sionna")
 
 
 @dataclass(frozen=True)
@@ -108,6 +110,8 @@ class TrialSettings:
     budget: Budget = Budget()
     radio: object = None  # ffs_bullet.radio.RadioConfig; None means its defaults
     survey: str | None = None  # a survey CSV that replaces the radio model
+    radio_engine: str = "image"  # image (the image-method model) | sionna (a Sionna RT map)
+    sionna: object = None  # ffs_bullet.radio.sionna.SionnaConfig of the sionna engine; None means its defaults
     laser_hz: float = 2.0  # scans between decisions, for obstacle avoidance (Hz); one at every decision
     rss_hz: float = 2.0  # readings while driving, between decisions (0: only at decisions)
     step_length: float = 0.488
@@ -121,6 +125,12 @@ class TrialSettings:
         if not 0 <= self.rss_hz <= self.sim.control_hz:
             raise InputError(f"expected 0 <= rss_hz <= control_hz ({self.sim.control_hz}), got {self.rss_hz}",
                              key="rss_hz")
+        if self.radio_engine not in RADIO_ENGINES:
+            raise InputError(f"expected one of {', '.join(RADIO_ENGINES)}, got {self.radio_engine!r}",
+                             key="--radio-engine")
+        if self.survey and self.radio_engine != "image":
+            raise InputError("a survey replaces the radio engine: give --survey or --radio-engine, not both",
+                             key="--radio-engine")
         if not 0.05 <= self.step_length <= 5.0:
             raise InputError(f"expected a step length in [0.05, 5] m, got {self.step_length}", key="step_length")
 
@@ -355,7 +365,8 @@ def _make_estimator(settings: TrialSettings, scene, start, rng, faults):
 def _make_radio(plan, source, settings: TrialSettings):
     from ..radio import RadioConfig, make_radio_sensor
 
-    return make_radio_sensor(plan, source, settings.radio or RadioConfig(), survey=settings.survey)
+    return make_radio_sensor(plan, source, settings.radio or RadioConfig(), survey=settings.survey,
+                             engine=settings.radio_engine, engine_cfg=settings.sionna)
 
 
 class _Loop:

@@ -7,17 +7,20 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import model_for
+from .engines import DEFAULT_ENGINE, radio_field
 from .stats import AveragedField, averaged_field, realism_stats
 
 
-def rss_report(plan, source, cfg, out_png: str | Path | None = None) -> dict:
-    """Realism statistics of ``source`` (see :mod:`.stats`) and, with ``out_png``, its map;
-    the map's path is under ``"map"``."""
-    model = model_for(plan, source, cfg)
+def rss_report(plan, source, cfg, out_png: str | Path | None = None, engine: str = DEFAULT_ENGINE,
+               engine_cfg=None) -> dict:
+    """Realism statistics of ``source``'s field from the radio ``engine`` (see :mod:`.stats`)
+    and, with ``out_png``, its map; the map's path is under ``"map"``."""
+    model = radio_field(plan, source, cfg, engine, engine_cfg)
     stats = realism_stats(model, plan, source)
     if out_png is not None:
-        stats["map"] = str(plot_rss_map(plan, source, averaged_field(model, plan), stats["local_maxima_xy"], out_png))
+        title = "" if engine == DEFAULT_ENGINE else f"{plan.name}: 1 m-averaged RSS of source {source.name} ({engine})"
+        stats["map"] = str(plot_rss_map(plan, source, averaged_field(model, plan), stats["local_maxima_xy"], out_png,
+                                        title))
     return stats
 
 

@@ -23,14 +23,16 @@ import numpy as np
 
 from ..observation import Calibration
 from .config import RadioConfig
-from .model import RadioModel, measure, model_for, quantised
+from .engines import DEFAULT_ENGINE, radio_field
+from .model import RadioModel, measure, quantised
 from .survey import SurveyCells, check_survey, fit_calibration, wall_counter
 
 NEAREST_CANDIDATES = 4
 
 
 class ModelSensor:
-    """Readings from the multipath model: true power at the antenna plus measurement noise."""
+    """Readings from a radio engine's field (the multipath model, or a traced map read at the cell
+    the antenna is in): true power at the antenna plus measurement noise."""
 
     def __init__(self, model: RadioModel, cfg: RadioConfig):
         self.model, self.cfg = model, cfg
@@ -83,10 +85,12 @@ class SurveySensor:
         return np.array(taken, dtype=float).reshape(len(taken), self.cfg.readings_per_position)
 
 
-def make_radio_sensor(plan, source, cfg: RadioConfig | None = None, survey=None):
-    """The sensor of one trial: the model of ``source`` in ``plan`` (cached), or with ``survey``
-    (a CSV path) that source's readings in the survey (validated; InputError if it has none)."""
+def make_radio_sensor(plan, source, cfg: RadioConfig | None = None, survey=None, engine: str = DEFAULT_ENGINE,
+                      engine_cfg=None):
+    """The sensor of one trial: the field of ``source`` in ``plan`` from the radio ``engine``
+    (cached, :func:`~.engines.radio_field`), or with ``survey`` (a CSV path) that source's
+    readings in the survey (validated; InputError if it has none)."""
     cfg = cfg or RadioConfig()
     if survey is None:
-        return ModelSensor(model_for(plan, source, cfg), cfg)
+        return ModelSensor(radio_field(plan, source, cfg, engine, engine_cfg), cfg)
     return SurveySensor(check_survey(survey, plan, [source.name])[source.name], plan, source, cfg)

@@ -27,7 +27,7 @@ from ..config import did_you_mean
 from ..observation import Calibration
 from ..errors import InputError
 from .images import Walls
-from .model import measure, model_for
+from .model import measure
 from .stats import SURVEY_CELL_M, grid_cells
 
 COLUMNS = ("x_m", "y_m", "source", "rss_dbm")
@@ -65,14 +65,18 @@ def write_survey(path: str | Path, rows) -> Path:
     return path
 
 
-def model_survey(plan, sources, cfg, seed: int = 0, spacing: float = SURVEY_CELL_M):
-    """Rows (x m, y m, source, rss dBm) of a survey taken from the model: every cell of the
+def model_survey(plan, sources, cfg, seed: int = 0, spacing: float = SURVEY_CELL_M, engine: str = "image",
+                 engine_cfg=None):
+    """Rows (x m, y m, source, rss dBm) of a survey taken from a radio engine's field (the model
+    by default; a traced map read at the cell each survey cell's centre is in): every cell of the
     ``spacing`` grid over the free space, ``cfg.readings_per_position`` readings per cell at
     ``cfg.rx_height_m``, measurement noise from a generator seeded by ``seed``."""
+    from .engines import radio_field
+
     rng = np.random.default_rng(seed)
     cells = grid_cells(plan, spacing)
     for source in sources:
-        power = model_for(plan, source, cfg).power_dbm(cells)
+        power = radio_field(plan, source, cfg, engine, engine_cfg).power_dbm(cells)
         readings = measure(power, rng, cfg, cfg.readings_per_position)
         for (x, y), values in zip(cells, readings):
             for value in values:

@@ -43,6 +43,10 @@ class Batch:
             from ...radio.survey import check_survey
 
             check_survey(self.settings.survey, load_world(self.world), self.sources)
+        if self.settings.radio_engine != "image":
+            from ..options import prepare_radio
+
+            prepare_radio(self.settings, load_world(self.world), self.sources)
 
     def plan(self) -> list[TrialSpec]:
         """Every trial, source by source, trial by trial, controller by controller."""
