@@ -29,9 +29,9 @@ INSTALL_HINT = "pip install 'ffs-bullet[rt]' (or pip install -e '.[rt]' in a che
 LLVM_HINT = "apt-get install libllvm19 (Debian), or set DRJIT_LIBLLVM_PATH to an LLVM >= 16 shared library"
 
 
-def llvm_library(candidates=LLVM_LIBRARIES) -> str | None:
-    """The first of ``candidates`` that exists, or ``None``."""
-    return next((path for path in candidates if Path(path).is_file()), None)
+def llvm_library() -> str | None:
+    """The first of :data:`LLVM_LIBRARIES` that exists, or ``None``."""
+    return next((path for path in LLVM_LIBRARIES if Path(path).is_file()), None)
 
 
 def prepare_environment(environ=os.environ) -> None:

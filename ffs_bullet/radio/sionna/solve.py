@@ -59,10 +59,11 @@ def trace_map(plan, source, radio_cfg, cfg: SionnaConfig, progress: bool = True)
     return grid, solve(scene, plan, source, grid, radio_cfg, cfg, progress)
 
 
-def _bar(total: int, what: str, progress: bool):
+def _bar(total: int, what: str, plan, source, progress: bool):
     from tqdm import tqdm
 
-    return tqdm(total=total, unit=what, desc="tracing", file=sys.stderr, disable=not progress, leave=False)
+    return tqdm(total=total, unit=what, desc=f"tracing {plan.name} {source.name}", file=sys.stderr,
+                disable=not progress, leave=False)
 
 
 def _radio_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig, progress: bool) -> np.ndarray:
@@ -72,7 +73,7 @@ def _radio_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig,
     (cx, cy), (sx, sy) = grid.centre, grid.size
     gain = np.zeros((grid.ny, grid.nx))
     per_pass = max(1, cfg.samples // cfg.passes)
-    with _bar(cfg.passes, "pass", progress) as bar:
+    with _bar(cfg.passes, "pass", plan, source, progress) as bar:
         for k in range(cfg.passes):
             radio_map = solver(scene, center=[cx, cy, radio_cfg.rx_height_m], orientation=[0.0, 0.0, 0.0],
                                size=[sx, sy], cell_size=[grid.cell, grid.cell], samples_per_tx=per_pass,
@@ -97,7 +98,7 @@ def _paths_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig,
     offsets = ((np.arange(radio_cfg.n_frequencies) + 0.5) / radio_cfg.n_frequencies - 0.5) * radio_cfg.bandwidth_hz
     power = np.empty(len(points))
     batch = cfg.receivers_per_call
-    with _bar(len(points), "cell", progress) as bar:
+    with _bar(len(points), "cell", plan, source, progress) as bar:
         for lo in range(0, len(points), batch):
             chunk = points[lo:lo + batch]
             names = [f"rx{i}" for i in range(len(chunk))]
