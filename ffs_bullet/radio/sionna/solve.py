@@ -67,7 +67,9 @@ def _bar(total: int, what: str, plan, source, progress: bool):
 
 
 def _radio_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig, progress: bool) -> np.ndarray:
-    """``RadioMapSolver``: the mean path gain of ``cfg.passes`` independent runs, as power (dBm)."""
+    """``RadioMapSolver``: the mean path gain of ``cfg.passes`` independent runs, as power (dBm);
+    a cell no ray reached (a few far corners of a building at the defaults) takes the power of
+    the nearest cell one did."""
     rt = import_sionna()
     solver = rt.RadioMapSolver()
     (cx, cy), (sx, sy) = grid.centre, grid.size
@@ -82,7 +84,9 @@ def _radio_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig,
             gain += np.asarray(radio_map.path_gain.numpy(), dtype=float)[0]
             bar.update()
     gain /= cfg.passes
-    return source.power_dbm + radio_cfg.antenna_gain_dbi + 10.0 * np.log10(gain + TINY)
+    with np.errstate(divide="ignore"):
+        dbm = np.where(gain > 0, source.power_dbm + radio_cfg.antenna_gain_dbi + 10.0 * np.log10(gain), np.nan)
+    return _fill_nearest(grid, dbm)
 
 
 def _paths_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig, progress: bool) -> np.ndarray:
@@ -120,9 +124,19 @@ def _paths_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig,
             bar.update(len(chunk))
     dbm = np.full(gx.shape, np.nan)
     dbm[inside] = power + source.power_dbm
-    if (~inside).any() and inside.any():
-        from scipy.spatial import cKDTree
+    return _fill_nearest(grid, dbm)
 
-        _, nearest = cKDTree(points).query(np.column_stack([gx[~inside], gy[~inside]]))
-        dbm[~inside] = dbm[inside][nearest]
-    return dbm
+
+def _fill_nearest(grid: MapGrid, dbm: np.ndarray) -> np.ndarray:
+    """``dbm`` with each NaN cell (no ray reached it, or no receiver was put there) given the
+    power of the nearest cell that has one."""
+    known = np.isfinite(dbm)
+    if known.all() or not known.any():
+        return dbm
+    from scipy.spatial import cKDTree
+
+    gx, gy = np.meshgrid(grid.x, grid.y)
+    _, nearest = cKDTree(np.column_stack([gx[known], gy[known]])).query(np.column_stack([gx[~known], gy[~known]]))
+    out = dbm.copy()
+    out[~known] = dbm[known][nearest]
+    return out
