@@ -35,10 +35,11 @@ def own_cache(monkeypatch, tmp_path_factory):
 
 
 def room_means(field):
-    """Mean power (dBm) of the cells inside the source's room and inside the other room (no door)."""
+    """Mean power (dBm) of the cells inside the source's room and inside the other room (no door),
+    leaving out the cells the partition at x = 4 m runs through."""
     gx, gy = np.meshgrid(field.grid.x, field.grid.y)
-    inside = (gx > 0.1) & (gx < 7.9) & (gy > 0.1) & (gy < 3.9)
-    return field.dbm[inside & (gx < 3.9)].mean(), field.dbm[inside & (gx > 4.1)].mean()
+    inside = (gx > 0.4) & (gx < 7.6) & (gy > 0.4) & (gy < 3.6)
+    return field.dbm[inside & (gx < 3.6)].mean(), field.dbm[inside & (gx > 4.4)].mean()
 
 
 def test_a_wall_between_the_rooms_costs_power_and_metal_lets_nothing_through(make_world):

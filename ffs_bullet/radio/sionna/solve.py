@@ -15,11 +15,13 @@ import numpy as np
 import shapely
 
 from ..mapfield import MapGrid
+from ..survey import wall_counter
 from .config import SionnaConfig
 from .runtime import import_sionna
 from .scene import scene_sheets
 
 TINY = 1e-30
+FILL_CANDIDATES = 8  # reached cells a cell without a ray may take its power from
 
 
 def build_scene(plan, source, radio_cfg, cfg: SionnaConfig):
@@ -69,7 +71,7 @@ def _bar(total: int, what: str, plan, source, progress: bool):
 def _radio_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig, progress: bool) -> np.ndarray:
     """``RadioMapSolver``: the mean path gain of ``cfg.passes`` independent runs, as power (dBm);
     a cell no ray reached (a few far corners of a building at the defaults) takes the power of
-    the nearest cell one did."""
+    the nearest cell one did on its side of the walls (:func:`_fill_nearest`)."""
     rt = import_sionna()
     solver = rt.RadioMapSolver()
     (cx, cy), (sx, sy) = grid.centre, grid.size
@@ -86,7 +88,7 @@ def _radio_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig,
     gain /= cfg.passes
     with np.errstate(divide="ignore"):
         dbm = np.where(gain > 0, source.power_dbm + radio_cfg.antenna_gain_dbi + 10.0 * np.log10(gain), np.nan)
-    return _fill_nearest(grid, dbm)
+    return _fill_nearest(plan, grid, dbm)
 
 
 def _paths_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig, progress: bool) -> np.ndarray:
@@ -124,19 +126,31 @@ def _paths_map(scene, plan, source, grid: MapGrid, radio_cfg, cfg: SionnaConfig,
             bar.update(len(chunk))
     dbm = np.full(gx.shape, np.nan)
     dbm[inside] = power + source.power_dbm
-    return _fill_nearest(grid, dbm)
+    return _fill_nearest(plan, grid, dbm)
 
 
-def _fill_nearest(grid: MapGrid, dbm: np.ndarray) -> np.ndarray:
-    """``dbm`` with each NaN cell (no ray reached it, or no receiver was put there) given the
-    power of the nearest cell that has one."""
-    known = np.isfinite(dbm)
-    if known.all() or not known.any():
+def _fill_nearest(plan, grid: MapGrid, dbm: np.ndarray) -> np.ndarray:
+    """``dbm`` with each NaN cell (no ray reached it, or no receiver was put there) given the power
+    of the nearest of its ``FILL_CANDIDATES`` nearest cells that has one, that no wall separates
+    from it and that no wall runs through (such a cell holds both sides' rays); with none such, it
+    stays NaN (read as no signal: behind a metal wall, say)."""
+    gx, gy = np.meshgrid(grid.x, grid.y)
+    half = grid.cell / 2
+    boxes = shapely.box(gx - half, gy - half, gx + half, gy + half)
+    known = np.isfinite(dbm) & ~shapely.intersects(boxes, plan.wall_area)
+    if np.isfinite(dbm).all() or not known.any():
         return dbm
     from scipy.spatial import cKDTree
 
-    gx, gy = np.meshgrid(grid.x, grid.y)
-    _, nearest = cKDTree(np.column_stack([gx[known], gy[known]])).query(np.column_stack([gx[~known], gy[~known]]))
+    missing = ~np.isfinite(dbm)
+    have, want = np.column_stack([gx[known], gy[known]]), np.column_stack([gx[missing], gy[missing]])
+    k = min(FILL_CANDIDATES, len(have))
+    _, near = cKDTree(have).query(want, k=k)
+    near = near.reshape(len(want), k)
+    walls = wall_counter(plan)
+    clear = np.column_stack([walls.crossing_loss(want, have[near[:, j]]) == 0 for j in range(k)])
+    first = np.argmax(clear, axis=1)
+    values = dbm[known][near[np.arange(len(want)), first]]
     out = dbm.copy()
-    out[~known] = dbm[known][nearest]
+    out[missing] = np.where(clear.any(axis=1), values, np.nan)
     return out

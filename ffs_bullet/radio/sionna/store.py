@@ -22,7 +22,7 @@ import numpy as np
 from ...cache import cache_dir
 from ..mapfield import MapGrid
 
-FORMAT = 2  # bump when what a map file holds, or how it is computed, changes
+FORMAT = 4  # bump when what a map file holds, or how it is computed, changes
 
 
 def map_key(plan, source, radio_cfg, cfg, version: str) -> str:
