@@ -60,6 +60,9 @@ def radio_engine_settings(args) -> dict:
         raise InputError("engine settings for the sionna engine: add --radio-engine sionna", key="--sionna")
     if engine == "image":
         return {}
+    if getattr(args, "survey", None):
+        raise InputError("a survey replaces the radio engine: give --survey or --radio-engine, not both",
+                         key="--radio-engine")
     from ..config import load_yaml
     from ..radio.sionna.config import SionnaConfig
     from ..radio.sionna.runtime import import_sionna

@@ -209,3 +209,33 @@ def test_a_missing_extra_is_named(monkeypatch):
     monkeypatch.setattr(importlib.metadata, "version", absent)
     with pytest.raises(InputError, match=r"sionna-rt.*pip install 'ffs-bullet\[rt\]'"):
         runtime.sionna_version()
+
+
+@pytest.mark.parametrize("extra, says", [
+    (["--radio-engine", "raytrace"], "--radio-engine: unknown radio engine 'raytrace'; expected one of image, sionna"),
+    (["--sionna", "rt.yaml"], "--sionna: engine settings for the sionna engine: add --radio-engine sionna"),
+])
+@pytest.mark.parametrize("command", [
+    ["batch", "--world", "corridor", "--controllers", "oracle", "--trials", "1", "--workers", "1", "--no-progress"],
+    ["run", "--world", "corridor", "--controller", "oracle"],
+    ["rss-map", "--world", "corridor"],
+])
+def test_engine_options_are_checked_before_any_work(capsys, tmp_path, command, extra, says):
+    from ffs_bullet.cli import main
+
+    target = tmp_path / "out"
+    code = main(command + extra + ["--out", str(target)])
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert code == 2 and len(err) == 1 and says in err[0], err
+    assert not target.exists()
+
+
+def test_a_survey_and_a_traced_engine_are_refused_together(capsys, tmp_path):
+    from ffs_bullet.cli import main
+
+    survey = tmp_path / "s.csv"
+    survey.write_text("x_m,y_m,source,rss_dbm\n1.0,1.0,A,-50\n")
+    code = main(["run", "--world", "corridor", "--controller", "oracle", "--survey", str(survey), "--radio-engine",
+                 "sionna", "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 2 and "--radio-engine: a survey replaces the radio engine" in err, err
