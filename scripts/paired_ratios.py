@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from ffs_bullet.experiments.metrics import RATIO_PENALTY, in_band, ratio
+from ffs_bullet.experiments.study import label
 
 
 def paired(paths: list[str]) -> dict:
@@ -74,7 +75,7 @@ def main() -> None:
     top = 1.0
     for name in names:
         f = figures(runs, name, args.ratio_penalty)
-        print(f"{name}: {f['starts']} starts, success {f['success']:.2f}, ratio to the oracle mean "
+        print(f"{label(name)}: {f['starts']} starts, success {f['success']:.2f}, ratio to the oracle mean "
               f"{f['ratio_mean']:.2f} median {f['ratio_median']:.2f} p90 {f['ratio_p90']:.2f}, in [1,5] "
               f"{f['in_1_5']:.2f}" + (f", shorter than ffs {f['shorter_than_ffs']:.2f}" if "shorter_than_ffs" in f
                                       else ""))
@@ -82,9 +83,9 @@ def main() -> None:
         ratios = np.array([ratio(v[name], v["oracle"], args.ratio_penalty) for v in mine])
         start = np.array([v["oracle"]["initial_distance_m"] for v in mine])
         top = max(top, float(np.percentile(ratios, 98)))
-        label = f"{name} (mean {f['ratio_mean']:.2f})"
-        hist.hist(np.minimum(ratios, 8.0), bins=np.arange(1.0, 8.25, 0.25), alpha=0.6, label=label)
-        scatter.scatter(start, ratios, s=12, alpha=0.7, label=name)
+        hist.hist(np.minimum(ratios, 8.0), bins=np.arange(1.0, 8.25, 0.25), alpha=0.6,
+                  label=f"{label(name)} (mean {f['ratio_mean']:.2f})")
+        scatter.scatter(start, ratios, s=12, alpha=0.7, label=label(name))
     hist.set_xlabel("cost indicator / the oracle's (per start; above 8 shown at 8)")
     hist.set_ylabel("starts")
     hist.legend()

@@ -18,6 +18,8 @@ import math
 from pathlib import Path
 
 from .. import __version__
+from ..controllers import controller_class
+from ..errors import InputError
 from ..world import load_world
 from .batch import Batch, BatchRun, finite
 from .files import atomic_write, csv_text
@@ -39,7 +41,10 @@ BIN_WIDTH = 0.4
 TITLES = {"ffs": "Force field search", "bayes": "Belief search (infotaxis on its own map)",
           "ffs-paper": "Force field search, the paper's rules alone",
           "gacrw": "Gradient ascent with correlated random walks", "tgs": "Theseus gradient search",
-          "chemotaxis": "Chemotaxis", "ga": "Gradient ascent", "oracle": "Oracle (geodesic path, knows the map)"}
+          "chemotaxis": "Chemotaxis", "ga": "Gradient ascent",
+          "oracle": "Oracle (privileged: geodesic path, knows the map and the source)",
+          "bayes-map": "Belief search handed the floor plan (privileged reference)",
+          "bayes-model": "Belief search handed the floor plan and the radio field (privileged reference)"}
 
 
 def report(batch: Batch, run: BatchRun, folder: str | Path, ratio_penalty: float = RATIO_PENALTY) -> dict:
@@ -143,6 +148,7 @@ def table_rows(figures: dict, paper: bool = False) -> list[dict]:
             theirs = PAPER.get(c, {})
             row.update(paper_share_1_5=theirs.get("share_1_5"), paper_over_40=theirs.get("over_40"),
                        paper_failed=theirs.get("failures"), paper_trials=PAPER_TRIALS if theirs else None)
+        row["privileged"] = privileged(c)
         out.append(row)
     return out
 
@@ -168,8 +174,23 @@ def with_interval(row: dict, key: str, fmt) -> str:
     return text if low is None else f"{text} [{fmt(low)}, {fmt(high)}]"
 
 
-def legend(ratio_penalty: float, ratios: bool) -> list[str]:
-    """The lines that say what the tables' figures are."""
+def privileged(controller: str) -> bool:
+    """Whether ``controller`` is a privileged reference (False for a name that no longer loads,
+    e.g. a plug-in uninstalled since its batch ran)."""
+    try:
+        return bool(controller_class(controller).privileged)
+    except InputError:
+        return False
+
+
+def label(controller: str) -> str:
+    """A controller's name as the tables show it: a privileged reference (handed what a robot
+    cannot know) is marked so."""
+    return f"{controller} (privileged)" if privileged(controller) else controller
+
+
+def legend(ratio_penalty: float, ratios: bool, privileged: bool = False) -> list[str]:
+    """The lines that say what the tables' figures are (and what "privileged" means, if shown)."""
     lines = ["Cost indicator: the path driven to the source over the initial straight distance (1 is a straight "
              "run). The cost figures (median, mean, p90) are over the successful trials only; a failed trial has "
              "none. In [1, 5]: the successful trials whose cost indicator is in [1, 5], over all trials. SPL: the "
@@ -180,6 +201,9 @@ def legend(ratio_penalty: float, ratios: bool) -> list[str]:
                      f"failed trial counts at {ratio_penalty:g}, and starts where the oracle failed are left out.")
     lines.append(f"In brackets: {100 * LEVEL:.0f} % bootstrap intervals over the starts, paired across the "
                  "controllers (the same resampled starts for each).")
+    if privileged:
+        lines.append("Privileged: a reference handed what a robot cannot know (the floor plan, the source or the "
+                     "simulator's radio field), a bound to compare with, not a searcher a robot could run.")
     return lines
 
 
@@ -200,7 +224,7 @@ def markdown(summary: dict, table: list[dict], paper: bool = False) -> str:
     lines += ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
     for r in table:
         n = r["trials"]
-        cells = [r["controller"], str(n), with_interval(r, "success_rate", pct),
+        cells = [label(r["controller"]), str(n), with_interval(r, "success_rate", pct),
                  with_interval(r, "cost_indicator_median", num), num(r["cost_indicator_mean"]), num(r["spl"])]
         if ratios:
             cells.append(with_interval(r, "ci_ratio_oracle_mean", num))
@@ -216,7 +240,8 @@ def markdown(summary: dict, table: list[dict], paper: bool = False) -> str:
               "|---|---|---:|---:|---:|---:|---:|"]
     for c, f in summary["controllers"].items():
         for s, g in f.get("by_source", {}).items():
-            lines.append(f"| {c} | {s} | {pct(g['success_rate'])} | {num(g['cost_indicator_median'])} | "
+            lines.append(f"| {label(c)} | {s} | {pct(g['success_rate'])} | {num(g['cost_indicator_median'])} | "
                          f"{num(g['spl'])} | {pct(g['share_1_5'])} | {g['over_40']} |")
-    lines += [""] + legend(summary.get("ratio_penalty", RATIO_PENALTY), ratios)
+    lines += [""] + legend(summary.get("ratio_penalty", RATIO_PENALTY), ratios,
+                           any(privileged(r["controller"]) for r in table))
     return "\n".join(lines) + "\n"

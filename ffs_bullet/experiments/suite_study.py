@@ -22,7 +22,7 @@ from .. import __version__
 from .batch import BatchRun, SuiteBatch, finite
 from .files import atomic_write, csv_text
 from .metrics import RATIO_PENALTY, REFERENCE, ratios, summarize
-from .study import bounds, histogram_png, legend, num, pct, run_facts, with_interval
+from .study import bounds, histogram_png, label, legend, num, pct, privileged, run_facts, with_interval
 
 #: Columns of the tables: (key in the figures, heading).
 COLUMNS = (("trials", "trials"), ("success_rate", "success"), ("cost_indicator_median", "median cost indicator"),
@@ -79,7 +79,7 @@ def table_rows(summary: dict) -> list[dict]:
     out = []
     for kind, k in [*summary["kinds"].items(), ("all", summary)]:
         for c, f in k["controllers"].items():
-            row = {"kind": kind, "controller": c}
+            row = {"kind": kind, "controller": c, "privileged": privileged(c)}
             for key, _ in COLUMNS:
                 row[key] = f.get(key)
                 if key in INTERVALS:
@@ -106,15 +106,16 @@ def markdown(summary: dict, table: list[dict]) -> str:
     rule = "|---|---|" + "---:|" * len(COLUMNS)
     lines = [f"Suite {summary['world']}: {summary['suite']['worlds']} worlds, {summary['trials_per_source']} paired "
              f"starts per source, seed {summary['seed']}.", "", head, rule]
-    lines += ["| " + " | ".join([r["kind"], r["controller"]] + [_cell(k, r) for k, _ in COLUMNS]) + " |"
+    lines += ["| " + " | ".join([r["kind"], label(r["controller"])] + [_cell(k, r) for k, _ in COLUMNS]) + " |"
               for r in table]
     lines += ["", "| world | kind | controller | " + " | ".join(h for _, h in COLUMNS) + " |",
               "|---|---|---|" + "---:|" * len(COLUMNS)]
     for name, w in summary["worlds"].items():
         for c, f in w["controllers"].items():
-            lines.append("| " + " | ".join([name, w["kind"], c] + [_cell(k, f) for k, _ in COLUMNS]) + " |")
+            lines.append("| " + " | ".join([name, w["kind"], label(c)] + [_cell(k, f) for k, _ in COLUMNS]) + " |")
     paired = any("ci_ratio_oracle_mean" in f for f in summary["controllers"].values())
-    lines += [""] + legend(summary.get("ratio_penalty", RATIO_PENALTY), paired)
+    lines += [""] + legend(summary.get("ratio_penalty", RATIO_PENALTY), paired,
+                           any(map(privileged, summary["controllers"])))
     return "\n".join(lines) + "\n"
 
 

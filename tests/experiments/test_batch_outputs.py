@@ -87,10 +87,13 @@ def test_the_table_says_cost_indicator_in_full_scores_a_give_up_as_failed_and_en
     text = markdown(summary, table)
     assert "CI" not in text and "| median cost indicator |" in text
     assert "| giveup | 2 | 0 % [0 %, 0 %] | — | — | 0.00 | 7.00 [7.00, 7.00] | 0 % | 0/2 | 2/2 |" in text
-    assert "| oracle | 2 | 100 % [100 %, 100 %] | 1.05 [1.00, 1.10] | 1.05 | 1.00 | 1.00 [1.00, 1.00] |" in text
+    assert "| oracle (privileged) | 2 | 100 % [100 %, 100 %] | 1.05 [1.00, 1.10] | 1.05 | 1.00 | 1.00 [1.00, 1.00] |" \
+        in text
     legend = text.split("\n\n")[-1]
     assert "over the successful trials only" in legend and "a failed trial counts at 7" in legend
     assert "SPL" in legend and "In [1, 5]" in legend and "straight run" in legend
+    assert "Privileged: a reference handed what a robot cannot know" in legend
+    assert [r["privileged"] for r in table] == [False, True]
     assert {"success_rate_ci95_low", "cost_indicator_median_ci95_high", "spl"} <= set(csv_text(table).split("\n")[0]
                                                                                      .split(","))
 
