@@ -74,6 +74,9 @@ def main() -> None:
     fig, (hist, scatter) = plt.subplots(1, 2, figsize=(11, 4))
     top = 1.0
     for name in names:
+        if not starts(runs, name):
+            print(f"{label(name)}: no starts paired with a successful oracle trial")
+            continue
         f = figures(runs, name, args.ratio_penalty)
         print(f"{label(name)}: {f['starts']} starts, success {f['success']:.2f}, ratio to the oracle mean "
               f"{f['ratio_mean']:.2f} median {f['ratio_median']:.2f} p90 {f['ratio_p90']:.2f}, in [1,5] "
