@@ -7,6 +7,7 @@ reported the same way everywhere: ``<file>: <key>: expected …`` plus a "did yo
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 from collections.abc import Iterable, Mapping
@@ -210,3 +211,40 @@ def check_point(value: Any, source: str | None, key: str) -> tuple[float, float]
     x = check_number(value[0], source, f"{key}[0]")
     y = check_number(value[1], source, f"{key}[1]")
     return (x, y)
+
+
+def check_limits(settings: Any, limits: Mapping[str, tuple]) -> None:
+    """Check each field of the dataclass ``settings`` against ``limits``, field -> (type, low,
+    high): a bool, a str among the choices ``low``, or a number in [low, high] (whole for int);
+    an :class:`InputError` naming the field otherwise."""
+    for f in dataclasses.fields(settings):
+        value = getattr(settings, f.name)
+        kind, low, high = limits[f.name]
+        if kind is bool:
+            if not isinstance(value, bool):
+                raise InputError(f"expected true or false, got {value!r}", key=f.name)
+        elif kind is str:
+            if value not in low:
+                raise InputError(f"expected one of {', '.join(low)}, got {value!r}", key=f.name)
+        else:
+            check_number(value, None, f.name, low=low, high=high, integer=kind is int)
+
+
+def from_limits(cls, mapping: Any, source: str, limits: Mapping[str, tuple]):
+    """A ``cls`` (a dataclass checked by :func:`check_limits`) from a YAML mapping: unknown keys
+    are refused, missing ones keep their defaults, each value is read as its limits say."""
+    if mapping is None:
+        return cls()
+    r = Reader(mapping, source)
+    names = [f.name for f in dataclasses.fields(cls)]
+    r.reject_unknown(names)
+    values = {}
+    for name in filter(r.has, names):
+        kind, low, high = limits[name]
+        if kind is bool:
+            values[name] = r.boolean(name)
+        elif kind is str:
+            values[name] = r.string(name, choices=low)
+        else:
+            values[name] = r.number(name, low=low, high=high, integer=kind is int)
+    return cls(**values)

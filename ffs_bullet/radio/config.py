@@ -7,11 +7,9 @@ calibrated model (docs/radio.md, "Calibration").
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
-from ..config import Reader, check_number
-from ..errors import InputError
+from ..config import check_limits, from_limits
 from ..world import MATERIALS
 
 
@@ -48,52 +46,26 @@ class RadioConfig:
     field_seed: int = 0  # seeds the building's fixed field (diffuse waves, shadowing), not the trial
 
     def __post_init__(self):
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            kind, low, high = _LIMITS[f.name]
-            if kind is bool:
-                if not isinstance(value, bool):
-                    raise InputError(f"expected true or false, got {value!r}", key=f.name)
-            elif kind is str:
-                if value not in MATERIALS:
-                    raise InputError(f"expected one of {', '.join(MATERIALS)}, got {value!r}", key=f.name)
-            else:
-                check_number(value, None, f.name, low=low, high=high, integer=kind is int)
+        check_limits(self, _LIMITS)
 
     @classmethod
     def from_mapping(cls, mapping, source: str = "<radio>") -> RadioConfig:
         """Settings from a YAML mapping (missing keys keep their defaults)."""
-        if mapping is None:
-            return cls()
-        r = Reader(mapping, source)
-        names = [f.name for f in dataclasses.fields(cls)]
-        r.reject_unknown(names)
-        values = {}
-        for name in names:
-            if not r.has(name):
-                continue
-            kind, low, high = _LIMITS[name]
-            if kind is bool:
-                values[name] = r.boolean(name)
-            elif kind is str:
-                values[name] = r.string(name, choices=MATERIALS)
-            else:
-                values[name] = r.number(name, low=low, high=high, integer=kind is int)
-        return cls(**values)
+        return from_limits(cls, mapping, source, _LIMITS)
 
     def wall_loss_db(self, material: str) -> float:
         """Transmission loss (dB) of one wall of ``material``."""
         return getattr(self, f"wall_loss_{material}_db")
 
 
-#: field -> (type, low, high) of the valid range.
+#: field -> (type, low, high) of the valid range (for a str: its choices).
 _LIMITS = {
     "frequency_hz": (float, 1e8, 1e11),
     "bandwidth_hz": (float, 0.0, 1e9),
     "n_frequencies": (int, 1, 64),
     "reflection_order": (int, 0, 2),
     "floor_reflection": (bool, None, None),
-    "floor_material": (str, None, None),
+    "floor_material": (str, MATERIALS, None),
     "antenna_gain_dbi": (float, -20.0, 30.0),
     "rx_height_m": (float, 0.0, 20.0),
     **{f"wall_loss_{m}_db": (float, 0.0, 100.0) for m in MATERIALS},

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
-from ...config import Reader, check_number
-from ...errors import InputError
+from ...config import check_limits, from_limits
 
 SOLVERS = ("map", "paths")
 
@@ -34,42 +32,17 @@ class SionnaConfig:
     seed: int = 42
 
     def __post_init__(self):
-        if self.solver not in SOLVERS:
-            raise InputError(f"expected one of {', '.join(SOLVERS)}, got {self.solver!r}", key="solver")
-        for f in dataclasses.fields(self):
-            if f.name == "solver":
-                continue
-            value = getattr(self, f.name)
-            kind, low, high = _LIMITS[f.name]
-            if kind is bool:
-                if not isinstance(value, bool):
-                    raise InputError(f"expected true or false, got {value!r}", key=f.name)
-            else:
-                check_number(value, None, f.name, low=low, high=high, integer=kind is int)
+        check_limits(self, _LIMITS)
 
     @classmethod
     def from_mapping(cls, mapping, source: str = "<sionna>") -> SionnaConfig:
         """Settings from a YAML mapping (missing keys keep their defaults)."""
-        if mapping is None:
-            return cls()
-        r = Reader(mapping, source)
-        names = [f.name for f in dataclasses.fields(cls)]
-        r.reject_unknown(names)
-        values = {}
-        for name in names:
-            if not r.has(name):
-                continue
-            if name == "solver":
-                values[name] = r.string(name, choices=SOLVERS)
-                continue
-            kind, low, high = _LIMITS[name]
-            values[name] = r.boolean(name) if kind is bool else r.number(name, low=low, high=high,
-                                                                          integer=kind is int)
-        return cls(**values)
+        return from_limits(cls, mapping, source, _LIMITS)
 
 
-#: field -> (type, low, high) of the valid range.
+#: field -> (type, low, high) of the valid range (for a str: its choices).
 _LIMITS = {
+    "solver": (str, SOLVERS, None),
     "cell_m": (float, 0.05, 5.0),
     "samples": (int, 1000, 10**10),
     "passes": (int, 1, 1000),
