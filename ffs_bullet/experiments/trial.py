@@ -47,31 +47,25 @@ environment's agent that reads RSS) drives as the controller's trial would.
 
 from __future__ import annotations
 
-import hashlib
 import math
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from shapely.geometry import Point
 
 from ..controllers import TaskInfo, controller_class, make_controller
-from ..controllers.oracle import OracleParams
 from ..errors import InputError
 from ..localization import LocalizationConfig, make_estimator
 from ..motion.driver import OBSTACLE_SCAN_RANGE_M, MotionConfig, StepDriver
 from ..motion.kinematics import limit_command, wheel_speeds, wrap_angle
 from ..observation import Decision
-from ..paths import geodesic_distance
 from ..sim.lidar import Lidar, LidarConfig
 from ..sim.scene import Scene, SimConfig
-from ..world import SUCCESS_RADIUS_M, FloorPlan, load_world, sample_starts
+from ..world import SUCCESS_RADIUS_M, FloorPlan, load_world
 from .metrics import success_weighted
 from .recording import TrajectoryLog
+from .starts import choose_start, start_geodesic, trial_streams
 
-#: The trial's random streams in the order they are spawned (append only: a new one leaves the
-#: others as they were).
-STREAMS = ("start", "laser", "controller", "faults", "radio", "localization")
 #: The radio engines (:mod:`ffs_bullet.radio.engines`, named here so that settings are checked without importing it).
 RADIO_ENGINES = ("image", "sionna")
 
@@ -186,54 +180,6 @@ class TrialResult:
 
     def to_dict(self) -> dict:
         return dict(self.__dict__)
-
-
-def trial_streams(seed: int, trial: int, source: str) -> dict[str, np.random.Generator]:
-    """Independent generators for one trial, derived from ``SeedSequence([seed, trial])``; the
-    start stream is that sequence's start child spawned once more by ``source`` (a word of its
-    name's hash, the same in every process), so each source of a world has starts of its own."""
-    children = np.random.SeedSequence([int(seed), int(trial)]).spawn(len(STREAMS))
-    start = children[STREAMS.index("start")]
-    word = int.from_bytes(hashlib.sha256(source.encode()).digest()[:4], "little")
-    children[STREAMS.index("start")] = np.random.SeedSequence(start.entropy, spawn_key=(*start.spawn_key, word))
-    return {name: np.random.Generator(np.random.PCG64(ss)) for name, ss in zip(STREAMS, children)}
-
-
-def choose_start(plan: FloorPlan, source, spec: TrialSpec, rng: np.random.Generator) -> tuple[float, float, float]:
-    """The start pose: ``spec.start`` (checked: it must reach ``source`` and be at least the
-    world's ``min_distance`` from it) or the world's fixed starts in turn, else a uniform draw from
-    the source's start region (:meth:`FloorPlan.start_region`); the heading is uniform. Both
-    come from the start stream only."""
-    yaw = float(rng.uniform(-math.pi, math.pi))
-    if spec.start is not None:
-        xy = spec.start
-        _check_given_start(plan, source, xy)
-    elif plan.start.positions:
-        xy = plan.start.positions[spec.trial % len(plan.start.positions)]
-    else:
-        xy = tuple(sample_starts(plan, source, 1, rng)[0])
-    return float(xy[0]), float(xy[1]), yaw
-
-
-def _check_given_start(plan: FloorPlan, source, xy) -> None:
-    if not plan.is_reachable(xy):
-        where = "inside a wall" if plan.wall_area.covers(Point(xy)) else "not in the reachable free space"
-        raise InputError(f"start {list(xy)} is {where} of world '{plan.name}': expected a point with at least "
-                         f"{plan.start.clearance:g} m clearance from walls", key="--start")
-    if not plan.is_reachable(xy, source=source.name):
-        raise InputError(f"start {list(xy)} cannot reach source '{source.name}' of world '{plan.name}': expected a "
-                         f"point with a path to it at least {plan.start.clearance:g} m clear of walls", key="--start")
-    distance = math.dist(xy, source.position)
-    if distance < plan.start.min_distance:
-        raise InputError(f"start {list(xy)} is {distance:.2f} m from source '{source.name}' of world '{plan.name}': "
-                         f"expected at least its start.min_distance, {plan.start.min_distance:g} m", key="--start")
-
-
-def start_geodesic(plan: FloorPlan, source, start) -> float:
-    """The shortest path (m) from ``start`` to the success radius around ``source``: the geodesic
-    the oracle follows (its clearance) less ``SUCCESS_RADIUS_M``, not below 0; ``inf`` if none."""
-    d = geodesic_distance(plan, (start[0], start[1]), source.position, clearance=OracleParams().clearance)
-    return max(0.0, d - SUCCESS_RADIUS_M)
 
 
 def run_trial(spec: TrialSpec, settings: TrialSettings = TrialSettings(), plan: FloorPlan | None = None,

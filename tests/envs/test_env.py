@@ -54,7 +54,8 @@ def test_the_same_seed_gives_the_same_episode_and_another_seed_another():
 
 
 def test_a_reset_without_seed_starts_the_next_trial_of_the_seed():
-    from ffs_bullet.experiments.trial import TrialSpec, choose_start, trial_streams
+    from ffs_bullet.experiments.starts import choose_start, trial_streams
+    from ffs_bullet.experiments.trial import TrialSpec
     from ffs_bullet.world import load_world
 
     env = RadioSearchEnv(world="corridor", source="A")

@@ -3,7 +3,8 @@ import pytest
 
 from ffs_bullet.errors import InputError
 from ffs_bullet.experiments.recording import TrajectoryLog
-from ffs_bullet.experiments.trial import Budget, TrialSession, TrialSettings, TrialSpec, run_trial, start_geodesic
+from ffs_bullet.experiments.starts import start_geodesic
+from ffs_bullet.experiments.trial import Budget, TrialSession, TrialSettings, TrialSpec, run_trial
 from ffs_bullet.world import SUCCESS_RADIUS_M, load_world
 
 

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from ffs_bullet.errors import InputError
-from ffs_bullet.experiments.trial import TrialSpec, choose_start, run_trial, trial_streams
+from ffs_bullet.experiments.starts import choose_start, trial_streams
+from ffs_bullet.experiments.trial import TrialSpec, run_trial
 from ffs_bullet.world import load_world, parse_world
 
 SEALED = {"name": "sealed",
