@@ -39,6 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..cache import cache_dir
 from .config import RadioConfig
 from .model import RadioModel, wall_arrays
 
@@ -62,12 +63,6 @@ class RadioField:
     path: str
 
 
-def cache_dir() -> Path:
-    """The project's cache folder: ``$XDG_CACHE_HOME/ffs_bullet``, else ``~/.cache/ffs_bullet``."""
-    root = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(root) / "ffs_bullet"
-
-
 def field_key(walls, places: np.ndarray, cfg: RadioConfig, source_height: float, power_dbm: float,
               antenna_height: float, cell: float) -> str:
     """The hash naming a field: everything it is computed from."""
@@ -88,10 +83,9 @@ def radio_field(plan, places, cfg: RadioConfig, source_height: float, power_dbm:
     with the build time."""
     places = np.ascontiguousarray(places, dtype=np.float64).reshape(-1, 2)
     key = field_key(plan.walls, places, cfg, source_height, power_dbm, antenna_height, cell)
-    path = cache_dir() / "radio-fields" / f"{key}.npz"
+    path = cache_dir("radio-fields") / f"{key}.npz"
     if path.exists():
         return _load(path, places)
-    path.parent.mkdir(parents=True, exist_ok=True)
     with _building(path):
         if path.exists():  # another process built it while this one waited
             return _load(path, places)
