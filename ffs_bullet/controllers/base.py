@@ -60,7 +60,7 @@ class Controller(ABC):
     def bind_world(self, plan, source, radio=None) -> None:
         """Privileged controllers only: the floor plan, the true source and ``radio``, the trial's
         :class:`~ffs_bullet.radio.RadioConfig` when its readings come from the radio model (None
-        when they come from a survey)."""
+        when they come from a survey or another radio engine)."""
         raise TypeError(f"controller '{self.name}' is not privileged")
 
     def prepare(self, plan, source, radio=None) -> None:  # noqa: B027 - a hook, empty by default

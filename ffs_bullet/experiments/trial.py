@@ -323,11 +323,11 @@ def prepare_controllers(specs, settings: TrialSettings) -> None:
 
 
 def model_config(settings: TrialSettings):
-    """The radio configuration the trial's readings come from (its defaults when unset); None
-    when they come from a survey."""
+    """The configuration of the image model the trial's readings come from (its defaults when
+    unset); None when they come from elsewhere (a survey, or another radio engine)."""
     from ..radio import RadioConfig
 
-    return None if settings.survey else settings.radio or RadioConfig()
+    return None if settings.survey or settings.radio_engine != "image" else settings.radio or RadioConfig()
 
 
 def _make_radio(plan, source, settings: TrialSettings):

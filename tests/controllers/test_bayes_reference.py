@@ -206,3 +206,11 @@ def test_a_batch_prepares_each_privileged_controller_once_per_world_and_source(m
     calls.clear()
     prepare_controllers(specs[:1], TrialSettings(survey="readings.csv"))
     assert calls == [("bayes-model", "corridor", "A", None)]
+
+
+def test_bayes_model_is_not_handed_the_image_model_when_another_engine_reads():
+    from ffs_bullet.experiments.trial import model_config
+
+    assert model_config(TrialSettings()) == RadioConfig()
+    assert model_config(TrialSettings(radio_engine="sionna")) is None
+    assert model_config(TrialSettings(survey="readings.csv")) is None

@@ -91,8 +91,9 @@ class BayesModelController(BayesMapController):
     def _field(self, plan, source, radio, window: Window, cells: np.ndarray):
         """The radio field on the centres of ``cells`` of ``window`` (from the cache when it is there)."""
         if radio is None:
-            raise InputError("controller 'bayes-model' needs the radio model the readings come from; this trial reads "
-                             "a survey: expected a trial without --survey", key="--survey")
+            raise InputError("controller 'bayes-model' needs the image model the readings come from; this trial reads "
+                             "a survey or another radio engine: expected neither --survey nor --radio-engine sionna",
+                             key="--radio-engine")
         return radio_field(plan, window.centres[cells], radio, source.height, source.power_dbm, radio.rx_height_m,
                            self.params.cell_size)
 
